@@ -54,6 +54,9 @@ pub struct TickClock {
 /// count as reaching it: absorbs the rounding of `(t - t0)/dt` only.
 const TICK_SLACK: f64 = 1e-9;
 
+/// Above this every `f64` is an integer: more periods than any step may run.
+const TWO_POW_52: f64 = 4_503_599_627_370_496.0;
+
 impl TickClock {
     /// A clock at `t0` with period `dt`; `Err` if `dt` is not a positive finite number.
     pub fn new(t0: f64, dt: f64) -> Result<Self, String> {
@@ -67,13 +70,21 @@ impl TickClock {
 
     /// Number of periods that are due when time reaches `t_end` (0 if none).
     /// The count is `floor((t_end - t0)/dt)`, taken from the absolute time.
+    #[inline]
     pub fn due(&self, t_end: f64) -> u64 {
-        let n = ((t_end - self.t0) / self.dt + TICK_SLACK).floor();
-        if n.is_nan() || n <= self.ticks as f64 {
-            0
+        let x = (t_end - self.t0) / self.dt + TICK_SLACK;
+        // For 0 <= x < 2^52 truncation is the floor and a signed conversion is
+        // one instruction; `floor` (a libm call without SSE4.1) and `as u64`
+        // (a dozen instructions) were a fifth of the cost of an fmi2DoStep.
+        // NaN fails both comparisons and gives 0.
+        let n = if x >= 0.0 && x < TWO_POW_52 {
+            x as i64 as u64
+        } else if x >= TWO_POW_52 {
+            u64::MAX
         } else {
-            (n as u64).saturating_sub(self.ticks)
-        }
+            0
+        };
+        n.saturating_sub(self.ticks)
     }
 
     /// Time of the last period done.
@@ -97,6 +108,37 @@ mod tests {
         // by 2.6e-16; the naive sum is off by far more.
         assert!((t.get() - 3.0).abs() <= 4.5e-16, "{}", t.get() - 3.0);
         assert!((naive - 3.0).abs() > 1e-14, "naive drift {}", naive - 3.0);
+    }
+
+    /// The conversion without `floor` against the plain formula it replaces.
+    #[test]
+    fn due_is_the_floor_of_the_elapsed_periods() {
+        let reference = |c: &TickClock, t: f64| {
+            let n = ((t - c.t0) / c.dt + TICK_SLACK).floor();
+            if n.is_nan() || n <= c.ticks as f64 {
+                0
+            } else {
+                (n as u64).saturating_sub(c.ticks)
+            }
+        };
+        for (t0, dt) in [(0.0, 1e-3), (-2.5, 1e-3), (10.0, 0.3e-3), (1e6, 1e-4)] {
+            for ticks in [0u64, 1, 7, 12_345] {
+                let c = TickClock { t0, dt, ticks };
+                for k in -3i64..20_000 {
+                    // Exactly on, just before and just after tick k.
+                    let on = t0 + k as f64 * dt;
+                    for t in [on, on - 1e-3 * dt, on + 1e-3 * dt, on - 1e-12 * dt] {
+                        assert_eq!(c.due(t), reference(&c, t), "t0 {t0} dt {dt} ticks {ticks} t {t}");
+                    }
+                }
+            }
+        }
+        let c = TickClock::new(0.0, 1e-3).unwrap();
+        assert_eq!(c.due(f64::NAN), 0);
+        assert_eq!(c.due(-1.0), 0);
+        assert_eq!(c.due(f64::NEG_INFINITY), 0);
+        assert_eq!(c.due(f64::INFINITY), u64::MAX);
+        assert_eq!(c.due(1e300), u64::MAX);
     }
 
     #[test]

@@ -372,31 +372,36 @@ impl<M: Model> Instance<M> {
 
     /// Records the outcome of a call: logs a failure as "fmi2X: message" and
     /// moves to Error or Fatal.
+    #[inline]
     pub(crate) fn finish(&mut self, fname: &str, r: Fmi2Result) -> fmi2Status {
         match r {
             Ok(res) => res.status(),
-            Err(e) => {
-                self.logger
-                    .log_status(e.status(), &format!("{fname}: {}", e.message()));
-                match e {
-                    Fmi2Error::Fatal(_) => self.state = State::Fatal,
-                    Fmi2Error::Error(_) if self.state != State::Fatal => self.state = State::Error,
-                    _ => {}
-                }
-                e.status()
-            }
+            Err(e) => self.failed(fname, e),
         }
     }
 
+    /// The cold half of [`Instance::finish`], kept out of line so that the
+    /// successful path of every call stays a few instructions.
+    #[cold]
+    #[inline(never)]
+    fn failed(&mut self, fname: &str, e: Fmi2Error) -> fmi2Status {
+        self.logger
+            .log_status(e.status(), &format!("{fname}: {}", e.message()));
+        match e {
+            Fmi2Error::Fatal(_) => self.state = State::Fatal,
+            Fmi2Error::Error(_) if self.state != State::Fatal => self.state = State::Error,
+            _ => {}
+        }
+        e.status()
+    }
+
     /// The state-table check of [`crate::state`].
+    #[inline]
     pub fn check(&self, f: Function) -> Fmi2Result<()> {
         if is_allowed(f, self.state) {
             Ok(())
         } else {
-            Err(Fmi2Error::error(format!(
-                "illegal call sequence (state {})",
-                self.state.name()
-            )))
+            Err(illegal_sequence(self.state))
         }
     }
 
@@ -590,27 +595,20 @@ impl<M: Model> Instance<M> {
     /// `fmi2DoStep`.
     pub fn do_step(&mut self, tc: f64, h: f64) -> Fmi2Result {
         self.check(Function::DoStep)?;
-        if !(h > 0.0 && h.is_finite()) {
-            return Err(Fmi2Error::error(format!(
-                "communicationStepSize = {h} s must be a positive finite number"
-            )));
+        // Two comparisons (NaN fails both); `is_finite` compiles to bit tests.
+        if !(h > 0.0 && h < f64::INFINITY) {
+            return Err(step_refused::bad_size(h));
         }
         let t = self.time.get();
         let tol = TIME_REL_TOL * t.abs().max(h);
         if !((tc - t).abs() <= tol) {
-            return Err(Fmi2Error::error(format!(
-                "currentCommunicationPoint = {tc} s does not match the FMU's time {t} s (difference {} s)",
-                tc - t
-            )));
+            return Err(step_refused::wrong_time(tc, t));
         }
         let mut end = self.time;
         end.add(h);
         if let Some(stop) = self.stop_time {
             if end.get() > stop + TIME_REL_TOL * stop.abs().max(h) {
-                return Err(Fmi2Error::error(format!(
-                    "a step of {h} s from {t} s would end at {} s, past stopTime = {stop} s",
-                    end.get()
-                )));
+                return Err(step_refused::past_stop(h, t, end.get(), stop));
             }
         }
         let t_end = end.get();
@@ -804,6 +802,44 @@ impl<M: Model> Instance<M> {
     pub fn unsupported(&self, f: Function, why: &str) -> Fmi2Result {
         self.check(f)?;
         Err(Fmi2Error::error(why.to_owned()))
+    }
+}
+
+#[cold]
+#[inline(never)]
+fn illegal_sequence(state: State) -> Fmi2Error {
+    Fmi2Error::error(format!("illegal call sequence (state {})", state.name()))
+}
+
+/// The messages of a refused `fmi2DoStep`, built out of line: taking the
+/// numbers by value keeps them in registers on the successful path, which
+/// otherwise spills them for the formatter on every step.
+mod step_refused {
+    use crate::Fmi2Error;
+
+    #[cold]
+    #[inline(never)]
+    pub(super) fn bad_size(h: f64) -> Fmi2Error {
+        Fmi2Error::error(format!(
+            "communicationStepSize = {h} s must be a positive finite number"
+        ))
+    }
+
+    #[cold]
+    #[inline(never)]
+    pub(super) fn wrong_time(tc: f64, t: f64) -> Fmi2Error {
+        Fmi2Error::error(format!(
+            "currentCommunicationPoint = {tc} s does not match the FMU's time {t} s (difference {} s)",
+            tc - t
+        ))
+    }
+
+    #[cold]
+    #[inline(never)]
+    pub(super) fn past_stop(h: f64, t: f64, end: f64, stop: f64) -> Fmi2Error {
+        Fmi2Error::error(format!(
+            "a step of {h} s from {t} s would end at {end} s, past stopTime = {stop} s"
+        ))
     }
 }
 

@@ -161,6 +161,7 @@ pub const fn allowed(f: Function) -> u16 {
 }
 
 /// Is `f` allowed in `s`?
+#[inline] // a constant mask and one AND once inlined, on every call of every shim
 pub fn is_allowed(f: Function, s: State) -> bool {
     allowed(f) & s.bit() != 0
 }

@@ -170,6 +170,7 @@ impl Model for Mechanoreception {
         Ok(())
     }
 
+    #[inline]
     fn do_step(&mut self, t_end: f64, h: f64, log: &Log) -> Fmi2Result<()> {
         let (Some(est), Some(clock)) = (self.est.as_mut(), self.clock.as_mut()) else {
             return Err(Fmi2Error::error(
@@ -187,23 +188,30 @@ impl Model for Mechanoreception {
         // The inputs are held over the step: one new reading, checked once
         // against the time since the previous one (the supervision's clock).
         let readings = est.check_readings(&self.input, h);
+        let mut flags = (self.out.contact, self.out.contact_lost);
         for _ in 0..n {
-            let before = self.out;
             self.out = est.step_checked(&self.input, readings);
             clock.ticks += 1;
-            let changed =
-                self.out.contact != before.contact || self.out.contact_lost != before.contact_lost;
-            if changed && log.is_enabled(fmi2::logging::LOG_EVENTS) {
-                log.event(&format!(
-                    "t = {} s: contact {}, contact_lost {}, F_e = {} N, y = {} m",
-                    clock.last_tick_time(),
-                    self.out.contact,
-                    self.out.contact_lost,
-                    self.out.F_e,
-                    self.out.y
-                ));
+            if (self.out.contact, self.out.contact_lost) != flags {
+                flags = (self.out.contact, self.out.contact_lost);
+                log_flags(log, clock, &self.out);
             }
         }
         Ok(())
+    }
+}
+
+/// The `logEvents` line for a change of the contact flags (cold: a few per grasp).
+#[cold]
+fn log_flags(log: &Log, clock: &TickClock, out: &Output<f64>) {
+    if log.is_enabled(fmi2::logging::LOG_EVENTS) {
+        log.event(&format!(
+            "t = {} s: contact {}, contact_lost {}, F_e = {} N, y = {} m",
+            clock.last_tick_time(),
+            out.contact,
+            out.contact_lost,
+            out.F_e,
+            out.y
+        ));
     }
 }
