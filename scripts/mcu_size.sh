@@ -119,7 +119,12 @@ link f64_firmware mech_estimator_step mech_estimator_init mech_params_default
 echo "Flash of the estimator on $TARGET ($(date -u +%Y-%m-%d), $(rustc -V | cut -d' ' -f1-2), LLVM $(rustc -vV | sed -n 's/^LLVM version: //p'), release profile)"
 echo "  linker: ${LLD[0]##*/} --gc-sections; sizes: $SIZE"
 printf '  %-44s %6d B\n' "mech_estimator_f32_step (the C shim)" "$(symbol "$OUT/f32_step.elf" mech_estimator_f32_step)"
-printf '  %-44s %6d B\n' "Estimator<f32>::step (its Rust body)" "$(symbol "$OUT/f32_step.elf" 'estimator::estimator::Estimator<T>::step')"
+body=$(symbol "$OUT/f32_step.elf" 'estimator::estimator::Estimator<T>::step')
+if [ "$body" -gt 0 ]; then
+    printf '  %-44s %6d B\n' "Estimator<f32>::step (its Rust body)" "$body"
+else
+    printf '  %-44s %8s\n' "Estimator<f32>::step (its Rust body)" "inlined"
+fi
 report "f32 step and all it pulls in" f32_step
 report "f32 params_default + init + step" f32_firmware
 report "f64 step and all it pulls in" f64_step
