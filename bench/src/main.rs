@@ -98,6 +98,45 @@ fn time_per_step(
     median(per)
 }
 
+/// Medians of two figures timed in alternating batches, and the median of
+/// their per-batch ratio b/a: on a shared machine a load that comes and goes
+/// then falls on both, where two runs one after the other can differ by half.
+struct Pair {
+    a: f64,
+    b: f64,
+    ratio: f64,
+}
+
+fn time_pair(
+    batches: usize,
+    mut a: impl FnMut() -> std::time::Duration,
+    mut b: impl FnMut() -> std::time::Duration,
+    n: usize,
+) -> Pair {
+    let ns = |d: std::time::Duration| d.as_nanos() as f64 / n as f64;
+    a();
+    b(); // warm caches and branch predictors
+    let (mut va, mut vb, mut vr) = (Vec::new(), Vec::new(), Vec::new());
+    for k in 0..batches {
+        // Alternate the order too, so neither always runs on a warmer cache.
+        let (x, y) = if k % 2 == 0 {
+            let x = ns(a());
+            (x, ns(b()))
+        } else {
+            let y = ns(b());
+            (ns(a()), y)
+        };
+        va.push(x);
+        vb.push(y);
+        vr.push(y / x);
+    }
+    Pair {
+        a: median(va),
+        b: median(vb),
+        ratio: median(vr),
+    }
+}
+
 // ---------------------------------------------------------------------------
 // The FMU through its C ABI.
 
@@ -324,6 +363,14 @@ fn callgrind_loop(which: &str, n: usize) {
                 black_box(e.step(black_box(&data[k % data.len()])));
             }
         }
+        "f64-held" => {
+            // The estimator's share of "fmi-step": the last sample, held.
+            let mut e = Estimator::new(Params::default()).unwrap();
+            let last = *data.last().unwrap();
+            for _ in 0..n {
+                black_box(e.step(black_box(&last)));
+            }
+        }
         "f32" => {
             let d32: Vec<Input<f32>> = data.iter().map(Input::cast).collect();
             let mut e = Estimator::new(Params::default().cast::<f32>()).unwrap();
@@ -335,6 +382,14 @@ fn callgrind_loop(which: &str, n: usize) {
             let mut f = Fmu::open(&fmu_path()).unwrap();
             for k in 0..n {
                 f.set_inputs(&data[k % data.len()]);
+                f.do_step(1e-3);
+            }
+        }
+        "fmi-step" => {
+            // As the timed "inputs held" figure: the last sample, then steps only.
+            let mut f = Fmu::open(&fmu_path()).unwrap();
+            f.set_inputs(data.last().unwrap());
+            for _ in 0..n {
                 f.do_step(1e-3);
             }
         }
@@ -550,6 +605,7 @@ fn main() {
     let allocs_per_step = allocs as f64 / timed_steps as f64;
     println!("f64 step: {ns64:.1} ns (median), {allocs} allocations in {timed_steps} steps");
 
+
     let e32 = std::cell::RefCell::new(Estimator::new(Params::default().cast::<f32>()).unwrap());
     let ns32 = time_per_step(
         batches,
@@ -639,29 +695,43 @@ fn main() {
                 n
             },
         );
-        // Inputs held at the last sample's values: fmi2DoStep alone.
-        let step_only = time_per_step(
+        // Inputs held at the last sample's values: fmi2DoStep alone, timed in
+        // alternation with the estimator stepping that same sample, so the
+        // ratio compares like with like under the same load.
+        let last = *data.last().unwrap();
+        let pair = time_pair(
             batches,
-            || {},
+            || {
+                let mut e = e64.borrow_mut();
+                e.reset();
+                let t0 = Instant::now();
+                for _ in 0..n {
+                    black_box(e.step(black_box(&last)));
+                }
+                t0.elapsed()
+            },
             || {
                 let mut f = f.borrow_mut();
+                let t0 = Instant::now();
                 for _ in 0..n {
                     f.do_step(1e-3);
                 }
-                n
+                t0.elapsed()
             },
+            n,
         );
         println!(
-            "fmi2DoStep (1 ms) alone: {step_only:.1} ns; with setting the inputs: {with_inputs:.1} ns; \
-             setting inputs alone: {inputs_only:.1} ns"
+            "fmi2DoStep (1 ms) alone: {:.1} ns against {:.1} ns for the held step (median ratio {:.2}); \
+             with setting the inputs: {with_inputs:.1} ns; setting inputs alone: {inputs_only:.1} ns",
+            pair.b, pair.a, pair.ratio
         );
-        (step_only, with_inputs, inputs_only)
+        (pair, with_inputs, inputs_only)
     });
 
     // Instructions under callgrind.
     let mut cg = Vec::new();
-    for which in ["f64", "f32", "fmi"] {
-        if which == "fmi" && fmu_figures.is_none() {
+    for which in ["f64", "f64-held", "f32", "fmi-step", "fmi"] {
+        if which.starts_with("fmi") && fmu_figures.is_none() {
             continue;
         }
         match instructions_per_step(which, cg_steps) {
@@ -718,11 +788,18 @@ fn main() {
         "| f64 `mech_estimator_step` (C API) | {ns_capi:.1} ns | |\n"
     ));
     match fmu_figures {
-        Some((alone, with, only)) => {
-            let ratio = alone / ns64;
+        Some((pair, with, only)) => {
             r.push_str(&format!(
-                "| `fmi2DoStep` of one 1 ms period (inputs held) | {alone:.1} ns = {ratio:.2} x step | <= 1.5 x step: {} |\n",
-                verdict(ratio <= 1.5)
+                "| f64 `Estimator::step`, last sample held | {:.1} ns | |\n",
+                pair.a
+            ));
+            // Judged like for like: against the step of the same held sample.
+            r.push_str(&format!(
+                "| `fmi2DoStep` of one 1 ms period (inputs held) | {:.1} ns; median ratio to the held step {:.2} x ({:.2} x the recorded step) | <= 1.5 x step: {} |\n",
+                pair.b,
+                pair.ratio,
+                pair.b / ns64,
+                verdict(pair.ratio <= 1.5)
             ));
             r.push_str(&format!(
                 "| `fmi2SetReal` (P1, P2) + `fmi2SetBoolean` (valves) + `fmi2DoStep` | {with:.1} ns = {:.2} x step | |\n",
@@ -761,15 +838,23 @@ fn main() {
             e.lines().next().unwrap_or("")
         )),
     }
+    let ir64 = cg.iter().find(|c| c.0 == "f64-held").and_then(|c| c.1);
     for (which, ir, err) in &cg {
+        // The machine-independent view of the 1.5 x target.
+        let ratio = match (*which, ir, ir64) {
+            ("fmi-step", Some(ir), Some(held)) => format!(" = {:.2} x the held step", ir / held),
+            _ => String::new(),
+        };
         let which = match *which {
             "f64" => "f64 `Estimator::step`",
+            "f64-held" => "f64 `Estimator::step`, last sample held",
             "f32" => "f32 `Estimator::step`",
+            "fmi-step" => "FMU: `fmi2DoStep` of one 1 ms period (inputs held)",
             _ => "FMU: `fmi2SetReal` + `fmi2SetBoolean` + `fmi2DoStep`",
         };
         match ir {
             Some(ir) => r.push_str(&format!(
-                "| instructions per step, {which} (callgrind, {cg_steps} steps minus set-up) | {ir:.0} | |\n"
+                "| instructions per step, {which} (callgrind, {cg_steps} steps minus set-up) | {ir:.0}{ratio} | |\n"
             )),
             None => r.push_str(&format!("| instructions per step, {which} | skipped: {err} | |\n")),
         }
