@@ -595,20 +595,29 @@ impl<M: Model> Instance<M> {
     /// `fmi2DoStep`.
     pub fn do_step(&mut self, tc: f64, h: f64) -> Fmi2Result {
         self.check(Function::DoStep)?;
-        // Two comparisons (NaN fails both); `is_finite` compiles to bit tests.
+        // Two comparisons (NaN fails both): `is_finite` here cost 13 more
+        // instructions per step under callgrind.
         if !(h > 0.0 && h < f64::INFINITY) {
-            return Err(step_refused::bad_size(h));
+            return Err(Fmi2Error::error(format!(
+                "communicationStepSize = {h} s must be a positive finite number"
+            )));
         }
         let t = self.time.get();
         let tol = TIME_REL_TOL * t.abs().max(h);
         if !((tc - t).abs() <= tol) {
-            return Err(step_refused::wrong_time(tc, t));
+            return Err(Fmi2Error::error(format!(
+                "currentCommunicationPoint = {tc} s does not match the FMU's time {t} s (difference {} s)",
+                tc - t
+            )));
         }
         let mut end = self.time;
         end.add(h);
         if let Some(stop) = self.stop_time {
             if end.get() > stop + TIME_REL_TOL * stop.abs().max(h) {
-                return Err(step_refused::past_stop(h, t, end.get(), stop));
+                return Err(Fmi2Error::error(format!(
+                    "a step of {h} s from {t} s would end at {} s, past stopTime = {stop} s",
+                    end.get()
+                )));
             }
         }
         let t_end = end.get();
@@ -809,38 +818,6 @@ impl<M: Model> Instance<M> {
 #[inline(never)]
 fn illegal_sequence(state: State) -> Fmi2Error {
     Fmi2Error::error(format!("illegal call sequence (state {})", state.name()))
-}
-
-/// The messages of a refused `fmi2DoStep`, built out of line: taking the
-/// numbers by value keeps them in registers on the successful path, which
-/// otherwise spills them for the formatter on every step.
-mod step_refused {
-    use crate::Fmi2Error;
-
-    #[cold]
-    #[inline(never)]
-    pub(super) fn bad_size(h: f64) -> Fmi2Error {
-        Fmi2Error::error(format!(
-            "communicationStepSize = {h} s must be a positive finite number"
-        ))
-    }
-
-    #[cold]
-    #[inline(never)]
-    pub(super) fn wrong_time(tc: f64, t: f64) -> Fmi2Error {
-        Fmi2Error::error(format!(
-            "currentCommunicationPoint = {tc} s does not match the FMU's time {t} s (difference {} s)",
-            tc - t
-        ))
-    }
-
-    #[cold]
-    #[inline(never)]
-    pub(super) fn past_stop(h: f64, t: f64, end: f64, stop: f64) -> Fmi2Error {
-        Fmi2Error::error(format!(
-            "a step of {h} s from {t} s would end at {end} s, past stopTime = {stop} s"
-        ))
-    }
 }
 
 #[cfg(test)]
