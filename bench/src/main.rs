@@ -605,7 +605,6 @@ fn main() {
     let allocs_per_step = allocs as f64 / timed_steps as f64;
     println!("f64 step: {ns64:.1} ns (median), {allocs} allocations in {timed_steps} steps");
 
-
     let e32 = std::cell::RefCell::new(Estimator::new(Params::default().cast::<f32>()).unwrap());
     let ns32 = time_per_step(
         batches,

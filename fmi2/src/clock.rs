@@ -128,7 +128,11 @@ mod tests {
                     // Exactly on, just before and just after tick k.
                     let on = t0 + k as f64 * dt;
                     for t in [on, on - 1e-3 * dt, on + 1e-3 * dt, on - 1e-12 * dt] {
-                        assert_eq!(c.due(t), reference(&c, t), "t0 {t0} dt {dt} ticks {ticks} t {t}");
+                        assert_eq!(
+                            c.due(t),
+                            reference(&c, t),
+                            "t0 {t0} dt {dt} ticks {ticks} t {t}"
+                        );
                     }
                 }
             }
