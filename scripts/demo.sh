@@ -2,7 +2,6 @@
 # The main job: build both FMUs, co-simulate the demo scenarios, and write
 # target/demo/<scenario>.csv, one PNG per scenario and target/demo/report.md.
 source "$(dirname "$0")/setup.sh"
-step "building and packaging the FMUs"
-cargo run --release --quiet -p fmu-build -- "$@"
+build_fmus "$@"
 step "running the demo co-simulation"
 "$PY" tests/fmpy/demo.py --out target/demo

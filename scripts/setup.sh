@@ -34,3 +34,12 @@ if [ ! -x "$VENV/bin/python" ] || [ "$(cat "$STAMP" 2>/dev/null)" != "$want" ]; 
 fi
 PY="$VENV/bin/python"
 export PY ROOT
+
+# The release binaries the demo and the fmpy tests run: both FMUs (packaged by
+# fmu-build) and the `mechano` CLI that tests/fmpy/rig.py calibrates with.
+# Built here, not left to `cargo test`, so the demo works on a fresh clone.
+build_fmus() {
+    step "building the calibration CLI and packaging the FMUs"
+    cargo build --release --quiet -p mechano
+    cargo run --release --quiet -p fmu-build -- "$@"
+}

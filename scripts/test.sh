@@ -6,8 +6,7 @@ step "Rust tests"
 cargo test --workspace --release
 step "no_std build for thumbv7em-none-eabihf"
 cargo build --release -p mechanoreception-estimator --target thumbv7em-none-eabihf
-step "building and packaging the FMUs"
-cargo run --release --quiet -p fmu-build
+build_fmus
 step "fmpy tests"
 "$PY" -m pytest -q tests/fmpy
 step "valgrind memcheck of both FMUs (tests/valgrind/harness.c)"

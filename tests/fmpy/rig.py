@@ -120,6 +120,16 @@ def thermal_experiment(params: dict | None, out: pathlib.Path, step: float = 8 *
     return path
 
 
+def tool(name: str) -> str:
+    """Path of a release binary of this workspace (each is named after its
+    package), or an error saying how to build it."""
+    path = RELEASE / name
+    if not path.exists():
+        raise FileNotFoundError(f"{path} does not exist: build it with "
+                                f"`cargo build --release -p {name}` (scripts/demo.sh does)")
+    return str(path)
+
+
 def calibrate(params: dict | None, out: pathlib.Path) -> tuple[pathlib.Path, str]:
     """Runs the three experiments and ``mechano calibrate``; returns the
     calibration file and the tool's report."""
@@ -128,7 +138,7 @@ def calibrate(params: dict | None, out: pathlib.Path) -> tuple[pathlib.Path, str
     f = force_experiment(params, out)
     th = thermal_experiment(params, out)
     cal = out / "calibration.toml"
-    res = subprocess.run([str(RELEASE / "mechano"), "calibrate", "--displacement", str(d2),
+    res = subprocess.run([tool("mechano"), "calibrate", "--displacement", str(d2),
                           "--displacement-active", str(d1), "--force", str(f), "--thermal", str(th),
                           "--tare-at-init", "false", "--out", str(cal), "--plot-dir", str(out)],
                          capture_output=True, text=True)
@@ -139,7 +149,7 @@ def calibrate(params: dict | None, out: pathlib.Path) -> tuple[pathlib.Path, str
 
 def bake(calibration: pathlib.Path, out: pathlib.Path) -> pathlib.Path:
     """Packages Mechanoreception.fmu with ``calibration`` in its resources."""
-    res = subprocess.run([str(RELEASE / "fmu-build"), "--no-cargo", "--calibration", str(calibration),
+    res = subprocess.run([tool("fmu-build"), "--no-cargo", "--calibration", str(calibration),
                           "--out", str(out)], capture_output=True, text=True)
     if res.returncode != 0:
         raise RuntimeError(f"fmu-build failed: {res.stderr}")
