@@ -143,7 +143,7 @@ fn time_pair(
 /// fmi2CallbackLogger is C-variadic; stable Rust cannot define one. The FMI
 /// layer calls it as (env, name, status, category, "%s", text), which on the
 /// System V x86-64 and AArch64 Linux ABIs arrives exactly as this six-argument
-/// function expects (the same trick as `fmi2::testing`).
+/// function expects (the same trick as the `conformance` crate's FMI 2.0 recorder).
 unsafe extern "C" fn logger(
     _env: *mut c_void,
     _name: *const c_char,

@@ -53,8 +53,9 @@
 //! pub fn model_description_xml() -> String { fmi2::xml::model_description::<Plant>().unwrap() }
 //! ```
 //!
-//! Tests can drive the exported functions directly with the recording logger
-//! and the instance harness of [`testing`].
+//! Tests drive the exported functions with the recording logger, the
+//! instance harness and the conformance suite of the workspace's
+//! `conformance` crate (a dev-dependency, not part of this library).
 
 // `!(x >= min)` is used on purpose: NaN must fail every check.
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
@@ -67,7 +68,6 @@ pub mod serialize;
 pub mod shims;
 pub mod state;
 pub mod status;
-pub mod testing;
 pub mod types;
 pub mod variables;
 pub mod xml;

@@ -4,7 +4,7 @@
 #![allow(non_upper_case_globals)]
 
 use fmi2::clock::TickClock;
-use fmi2::testing::{Api, Harness, Recorder};
+use conformance::fmi2::{Api, Harness, Recorder};
 use fmi2::types::*;
 use fmi2::variables::units;
 use fmi2::{
@@ -212,7 +212,21 @@ fn toy_guid() -> String {
     fmi2::xml::guid::<Toy>(&fmi2::default_model::<Toy>().unwrap())
 }
 
-static API: Api = fmi2::testing_api!();
+static API: Api = conformance::fmi2_api!();
+
+// The generic conformance suite, with the toy's ways into StepFailed (mode 3
+// discards every step) and Fatal (a panic on demand).
+conformance::fmi2_conformance!(Toy, step_failed = discard_next_step, fatal = panic_in_next_step);
+
+fn discard_next_step(f: &Harness) {
+    f.ok(f.set_int(MODE, 3));
+    assert_eq!(f.step(0.0, 1e-3), fmi2Discard);
+}
+
+fn panic_in_next_step(f: &Harness) {
+    f.ok(f.set_bool(PANIC, true));
+    assert_eq!(f.step(0.0, 1e-3), fmi2Fatal);
+}
 
 /// One toy instance (the shared [`Harness`] with this FMU's defaults).
 struct Fmu(Harness);

@@ -34,7 +34,6 @@
 pub mod instance;
 pub mod shims;
 pub mod state;
-pub mod testing;
 pub mod types;
 pub mod xml;
 

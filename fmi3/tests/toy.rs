@@ -13,7 +13,7 @@ use fmi2::{
     Variability, Variable,
 };
 use fmi3::state::{is_allowed, Function, State};
-use fmi3::testing::{record, Api, Harness, Recorder};
+use conformance::fmi3::{record, Api, Harness, Recorder};
 use fmi3::types::*;
 use fmi3Status::*;
 use serde::{Deserialize, Serialize};
@@ -195,7 +195,21 @@ fn token() -> String {
     fmi3::token::<Toy>(&fmi2::default_model::<Toy>().unwrap())
 }
 
-static API: Api = fmi3::testing_api3!();
+static API: Api = conformance::fmi3_api!();
+
+// The generic conformance suite, with the toy's ways into Step Discarded
+// (mode 3 discards every step) and Fatal (a panic on demand).
+conformance::fmi3_conformance!(Toy, step_discarded = discard_next_step, fatal = panic_in_next_step);
+
+fn discard_next_step(f: &Harness) {
+    f.ok(f.set_int32(MODE, 3));
+    assert_eq!(f.step(0.0, 1e-3), fmi3Discard);
+}
+
+fn panic_in_next_step(f: &Harness) {
+    f.ok(f.set_bool(PANIC, true));
+    assert_eq!(f.step(0.0, 1e-3), fmi3Fatal);
+}
 
 fn new() -> Harness {
     Harness::new(&API, "toy3", &token(), None)
@@ -801,7 +815,7 @@ fn fmu_state_round_trip_is_bit_identical() {
     assert_eq!(st, before);
     f.ok(unsafe { fmi3FreeFMUState(f.c, &mut st) });
     // The FMI 2.0 face of the same model gives the same numbers.
-    let rec2 = fmi2::testing::Recorder::default();
+    let rec2 = conformance::fmi2::Recorder::default();
     let cb = rec2.callbacks();
     let guid = CString::new(fmi2::xml::guid::<Toy>(
         &fmi2::default_model::<Toy>().unwrap(),

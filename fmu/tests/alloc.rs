@@ -7,7 +7,7 @@
 //! whose dlopened shared object has its own allocator).
 #![allow(non_upper_case_globals)]
 
-use fmi2::testing::{Api, Harness};
+use conformance::fmi2::{Api, Harness};
 use fmi2::types::*;
 use mechanoreception::*;
 use std::alloc::{GlobalAlloc, Layout, System};
@@ -87,7 +87,7 @@ fn grasp() -> Vec<Sample> {
         .collect()
 }
 
-static API: Api = fmi2::testing_api!();
+static API: Api = conformance::fmi2_api!();
 
 /// An initialised instance at t = 0 with logging off, as a master runs it.
 fn ready() -> Harness {

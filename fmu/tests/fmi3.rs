@@ -73,8 +73,8 @@ fn grasp() -> Vec<Sample> {
         .collect()
 }
 
-static API3: fmi3::testing::Api = fmi3::testing_api3!();
-static API2: fmi2::testing::Api = fmi2::testing_api!();
+static API3: conformance::fmi3::Api = conformance::fmi3_api!();
+static API2: conformance::fmi2::Api = conformance::fmi2_api!();
 
 /// Outputs of one period: the Float64 ones as bit patterns, then the Booleans.
 type Outputs = ([u64; 6], [bool; 5]);
@@ -138,8 +138,8 @@ fn period2(c: fmi2::types::fmi2Component, s: &Sample, t: f64) -> Outputs {
     (reals.map(f64::to_bits), bools.map(|b| b == 1))
 }
 
-fn ready3() -> fmi3::testing::Harness {
-    let f = fmi3::testing::Harness::new(&API3, "fmi3", &instantiation_token(), None);
+fn ready3() -> conformance::fmi3::Harness {
+    let f = conformance::fmi3::Harness::new(&API3, "fmi3", &instantiation_token(), None);
     f.init();
     f
 }
@@ -245,7 +245,7 @@ fn restore2(c: fmi2::types::fmi2Component, blob: &[i8]) {
 fn fmi2_and_fmi3_agree_bit_for_bit_over_the_grasp_and_after_a_state_round_trip() {
     let samples = grasp();
     let f3 = ready3();
-    let f2 = fmi2::testing::Harness::new(&API2, "fmi2", &guid(), None);
+    let f2 = conformance::fmi2::Harness::new(&API2, "fmi2", &guid(), None);
     f2.init();
     let mid = 800;
     let mut distinct = std::collections::HashSet::new();

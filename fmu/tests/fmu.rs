@@ -5,7 +5,7 @@
 
 use estimator::{Estimator, Input, Output, Params};
 use fmi2::instance::Instance;
-use fmi2::testing::{Api, Harness};
+use conformance::fmi2::{Api, Harness};
 use fmi2::types::*;
 use mechanoreception::variables::VARIABLES;
 use mechanoreception::*;
@@ -23,7 +23,7 @@ fn vr(name: &str) -> u32 {
         .vr
 }
 
-static API: Api = fmi2::testing_api!();
+static API: Api = conformance::fmi2_api!();
 
 /// One Mechanoreception instance (the shared [`Harness`] with this FMU's
 /// defaults and input/output helpers).

@@ -9,7 +9,7 @@ use std::collections::BTreeMap;
 fn checked_in_model_description_is_current() {
     let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("modelDescription.xml");
     let generated = mechanoreception::model_description_xml();
-    fmi2::testing::assert_generated_file_is_current(
+    conformance::assert_generated_file_is_current(
         &path,
         &generated,
         "-p mechanoreception-fmu --test model_description",

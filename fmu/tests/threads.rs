@@ -3,7 +3,7 @@
 //! (no globals in the fmi2 layer or the model), so the interleaving of
 //! threads cannot matter. The FMU declares
 //! `canBeInstantiatedOnlyOncePerProcess = false`, which promises this.
-use fmi2::testing::Recorder;
+use conformance::fmi2::Recorder;
 use fmi2::types::*;
 use mechanoreception::*;
 use std::ffi::CString;
@@ -135,7 +135,7 @@ fn serialized(h: &Handle) -> Vec<u8> {
 fn threads_give_the_sequential_results_bit_for_bit() {
     // Instantiation, stepping, state serialisation (half-way) and freeing all
     // happen concurrently.
-    let sequential = fmi2::testing::assert_threads_match_sequential(
+    let sequential = conformance::assert_threads_match_sequential(
         INSTANCES,
         THREADS,
         STEPS,

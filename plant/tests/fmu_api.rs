@@ -1,6 +1,6 @@
 //! Drives the GripperPlant FMU through its exported C functions, as an
 //! importer would, and checks it against the plain Rust API.
-use fmi2::testing::Recorder;
+use conformance::fmi2::Recorder;
 use fmi2::types::fmi2Status::*;
 use fmi2::types::*;
 use gripper_plant::fmu::VARIABLES;

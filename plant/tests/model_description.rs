@@ -6,7 +6,7 @@ use gripper_plant::fmu::VARIABLES;
 fn checked_in_model_description_is_current() {
     let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("modelDescription.xml");
     let generated = gripper_plant::model_description_xml();
-    fmi2::testing::assert_generated_file_is_current(
+    conformance::assert_generated_file_is_current(
         &path,
         &generated,
         "-p gripper-plant --test model_description",

@@ -1,11 +1,11 @@
 //! 64 GripperPlant instances stepped on 8 threads at once give bit for bit
 //! the results of the same instances run one after another (the plant keeps
 //! all of its state, noise generator included, in the instance).
-use fmi2::testing::{Api, Harness};
+use conformance::fmi2::{Api, Harness};
 use gripper_plant::fmu::VARIABLES;
 use gripper_plant::*;
 
-static API: Api = fmi2::testing_api!();
+static API: Api = conformance::fmi2_api!();
 
 const INSTANCES: usize = 64;
 const THREADS: usize = 8;
@@ -59,7 +59,7 @@ fn step(h: &Harness, v: &Vrs, k: usize, j: usize) -> Vec<u64> {
 #[test]
 fn threads_give_the_sequential_results_bit_for_bit() {
     let v = vrs();
-    let sequential = fmi2::testing::assert_threads_match_sequential(
+    let sequential = conformance::assert_threads_match_sequential(
         INSTANCES,
         THREADS,
         STEPS,

@@ -25,7 +25,7 @@
 // `!(x <= tol)` on purpose: NaN must fail the check.
 #![allow(dead_code, non_upper_case_globals, clippy::neg_cmp_op_on_partial_ord)]
 
-use fmi2::testing::Recorder;
+use conformance::fmi2::Recorder;
 use fmi2::types::*;
 use fmi2::variables::{Causality, VarType, Variability};
 use mechanoreception::variables::VARIABLES;

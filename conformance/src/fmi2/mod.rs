@@ -1,22 +1,24 @@
-//! Test support for tests that drive an FMU through its exported C functions
-//! the way an importer does: a logger callback that records every message
-//! ([`Recorder`]), an instance with the checks every such test makes
-//! ([`Harness`]), and the check that a checked-in model description is the
-//! generated one ([`assert_generated_file_is_current`]).
+//! Driving an FMI 2.0 FMU through its exported C functions the way an
+//! importer does: a logger callback that records every message
+//! ([`Recorder`]), the table of the FMU's `fmi2*` functions ([`Api`],
+//! gathered by [`fmi2_api!`](crate::fmi2_api)), and an instance with the
+//! checks every such test makes ([`Harness`]). [`suite`] is the conformance
+//! suite built on them.
 //!
 //! Stable Rust cannot *define* a C-variadic function, so the recorder is an
-//! ordinary `extern "C"` function with the one extra argument this layer
+//! ordinary `extern "C"` function with the one extra argument the layer
 //! always passes (the message for the `"%s"` format), cast to the variadic
 //! pointer type. On the System V x86-64 and AArch64 Linux ABIs a variadic
 //! call passes these six pointer/int arguments exactly as a plain call does,
-//! so the callee reads them correctly. This module is for tests on those
-//! platforms only; a real importer's logger is a genuine C variadic.
-use crate::types::*;
+//! so the callee reads them correctly. This is for tests on those platforms
+//! only; a real importer's logger is a genuine C variadic.
+use ::fmi2::types::*;
 use libc::{c_char, c_int, c_void, size_t};
 use std::ffi::{CStr, CString};
-use std::path::Path;
 use std::ptr;
 use std::sync::Mutex;
+
+pub mod suite;
 
 /// One logger call.
 #[derive(Clone, Debug, PartialEq)]
@@ -26,7 +28,7 @@ pub struct Message {
     pub instance: String,
     pub status: c_int,
     pub category: String,
-    /// The format argument (this layer always passes `"%s"`).
+    /// The format argument (the layer always passes `"%s"`).
     pub format: String,
     /// The text, read from the first variadic argument.
     pub text: String,
@@ -38,7 +40,9 @@ pub struct Recorder {
     pub messages: Mutex<Vec<Message>>,
 }
 
-unsafe fn text(p: *const c_char) -> String {
+/// # Safety
+/// `p` is NULL or NUL-terminated.
+pub(crate) unsafe fn text(p: *const c_char) -> String {
     if p.is_null() {
         "<NULL>".into()
     } else {
@@ -108,11 +112,21 @@ impl Recorder {
     }
 }
 
-/// The exported functions a [`Harness`] calls: those of the FMU under test,
-/// gathered by [`testing_api!`](crate::testing_api) where the crate's
-/// `fmi2*` items are in scope, so the harness goes through the very
-/// `extern "C"` functions an importer loads.
+type C = fmi2Component;
+type S = fmi2Status;
+type Vr = *const fmi2ValueReference;
+type Get<T> = unsafe extern "C" fn(C, Vr, size_t, *mut T) -> S;
+type Set<T> = unsafe extern "C" fn(C, Vr, size_t, *const T) -> S;
+type StatusOf<T> = unsafe extern "C" fn(C, c_int, *mut T) -> S;
+
+/// Every exported `fmi2*` function of the FMU under test, gathered by
+/// [`fmi2_api!`](crate::fmi2_api) where the crate's `fmi2*` items are in
+/// scope, so that tests go through the very `extern "C"` functions an
+/// importer loads.
 pub struct Api {
+    pub get_types_platform: unsafe extern "C" fn() -> *const c_char,
+    pub get_version: unsafe extern "C" fn() -> *const c_char,
+    pub set_debug_logging: unsafe extern "C" fn(C, fmi2Boolean, size_t, *const fmi2String) -> S,
     pub instantiate: unsafe extern "C" fn(
         fmi2String,
         c_int,
@@ -121,71 +135,85 @@ pub struct Api {
         *const fmi2CallbackFunctions,
         fmi2Boolean,
         fmi2Boolean,
-    ) -> fmi2Component,
-    pub free_instance: unsafe extern "C" fn(fmi2Component),
-    pub setup_experiment: unsafe extern "C" fn(
-        fmi2Component,
-        fmi2Boolean,
-        fmi2Real,
-        fmi2Real,
-        fmi2Boolean,
-        fmi2Real,
-    ) -> fmi2Status,
-    pub enter_initialization_mode: unsafe extern "C" fn(fmi2Component) -> fmi2Status,
-    pub exit_initialization_mode: unsafe extern "C" fn(fmi2Component) -> fmi2Status,
-    pub get_real: unsafe extern "C" fn(
-        fmi2Component,
-        *const fmi2ValueReference,
-        size_t,
-        *mut fmi2Real,
-    ) -> fmi2Status,
-    pub get_integer: unsafe extern "C" fn(
-        fmi2Component,
-        *const fmi2ValueReference,
-        size_t,
-        *mut fmi2Integer,
-    ) -> fmi2Status,
-    pub get_boolean: unsafe extern "C" fn(
-        fmi2Component,
-        *const fmi2ValueReference,
-        size_t,
-        *mut fmi2Boolean,
-    ) -> fmi2Status,
-    pub set_real: unsafe extern "C" fn(
-        fmi2Component,
-        *const fmi2ValueReference,
-        size_t,
-        *const fmi2Real,
-    ) -> fmi2Status,
-    pub set_boolean: unsafe extern "C" fn(
-        fmi2Component,
-        *const fmi2ValueReference,
-        size_t,
-        *const fmi2Boolean,
-    ) -> fmi2Status,
-    pub do_step: unsafe extern "C" fn(fmi2Component, fmi2Real, fmi2Real, fmi2Boolean) -> fmi2Status,
-    pub get_real_status: unsafe extern "C" fn(fmi2Component, c_int, *mut fmi2Real) -> fmi2Status,
+    ) -> C,
+    pub free_instance: unsafe extern "C" fn(C),
+    pub setup_experiment:
+        unsafe extern "C" fn(C, fmi2Boolean, fmi2Real, fmi2Real, fmi2Boolean, fmi2Real) -> S,
+    pub enter_initialization_mode: unsafe extern "C" fn(C) -> S,
+    pub exit_initialization_mode: unsafe extern "C" fn(C) -> S,
+    pub terminate: unsafe extern "C" fn(C) -> S,
+    pub reset: unsafe extern "C" fn(C) -> S,
+    pub get_real: Get<fmi2Real>,
+    pub get_integer: Get<fmi2Integer>,
+    pub get_boolean: Get<fmi2Boolean>,
+    pub get_string: Get<fmi2String>,
+    pub set_real: Set<fmi2Real>,
+    pub set_integer: Set<fmi2Integer>,
+    pub set_boolean: Set<fmi2Boolean>,
+    pub set_string: Set<fmi2String>,
+    pub get_fmu_state: unsafe extern "C" fn(C, *mut fmi2FMUstate) -> S,
+    pub set_fmu_state: unsafe extern "C" fn(C, fmi2FMUstate) -> S,
+    pub free_fmu_state: unsafe extern "C" fn(C, *mut fmi2FMUstate) -> S,
+    pub serialized_fmu_state_size: unsafe extern "C" fn(C, fmi2FMUstate, *mut size_t) -> S,
+    pub serialize_fmu_state: unsafe extern "C" fn(C, fmi2FMUstate, *mut fmi2Byte, size_t) -> S,
+    pub de_serialize_fmu_state:
+        unsafe extern "C" fn(C, *const fmi2Byte, size_t, *mut fmi2FMUstate) -> S,
+    pub get_directional_derivative:
+        unsafe extern "C" fn(C, Vr, size_t, Vr, size_t, *const fmi2Real, *mut fmi2Real) -> S,
+    pub set_real_input_derivatives:
+        unsafe extern "C" fn(C, Vr, size_t, *const fmi2Integer, *const fmi2Real) -> S,
+    pub get_real_output_derivatives:
+        unsafe extern "C" fn(C, Vr, size_t, *const fmi2Integer, *mut fmi2Real) -> S,
+    pub do_step: unsafe extern "C" fn(C, fmi2Real, fmi2Real, fmi2Boolean) -> S,
+    pub cancel_step: unsafe extern "C" fn(C) -> S,
+    pub get_status: StatusOf<c_int>,
+    pub get_real_status: StatusOf<fmi2Real>,
+    pub get_integer_status: StatusOf<fmi2Integer>,
+    pub get_boolean_status: StatusOf<fmi2Boolean>,
+    pub get_string_status: StatusOf<fmi2String>,
 }
 
-/// The [`Api`] of the `fmi2*` functions in scope (those of
-/// [`export_fmu!`](crate::export_fmu), after `use my_fmu::*;` or in the crate
-/// that invokes it): `static API: fmi2::testing::Api = fmi2::testing_api!();`.
+/// The [`Api`](crate::fmi2::Api) of the `fmi2*` functions in scope (those
+/// of `fmi2::export_fmu!`, after `use my_fmu::*;` or in the crate that
+/// invokes it): `static API: conformance::fmi2::Api = conformance::fmi2_api!();`.
 #[macro_export]
-macro_rules! testing_api {
+macro_rules! fmi2_api {
     () => {
-        $crate::testing::Api {
+        $crate::fmi2::Api {
+            get_types_platform: fmi2GetTypesPlatform,
+            get_version: fmi2GetVersion,
+            set_debug_logging: fmi2SetDebugLogging,
             instantiate: fmi2Instantiate,
             free_instance: fmi2FreeInstance,
             setup_experiment: fmi2SetupExperiment,
             enter_initialization_mode: fmi2EnterInitializationMode,
             exit_initialization_mode: fmi2ExitInitializationMode,
+            terminate: fmi2Terminate,
+            reset: fmi2Reset,
             get_real: fmi2GetReal,
             get_integer: fmi2GetInteger,
             get_boolean: fmi2GetBoolean,
+            get_string: fmi2GetString,
             set_real: fmi2SetReal,
+            set_integer: fmi2SetInteger,
             set_boolean: fmi2SetBoolean,
+            set_string: fmi2SetString,
+            get_fmu_state: fmi2GetFMUstate,
+            set_fmu_state: fmi2SetFMUstate,
+            free_fmu_state: fmi2FreeFMUstate,
+            serialized_fmu_state_size: fmi2SerializedFMUstateSize,
+            serialize_fmu_state: fmi2SerializeFMUstate,
+            de_serialize_fmu_state: fmi2DeSerializeFMUstate,
+            get_directional_derivative: fmi2GetDirectionalDerivative,
+            set_real_input_derivatives: fmi2SetRealInputDerivatives,
+            get_real_output_derivatives: fmi2GetRealOutputDerivatives,
             do_step: fmi2DoStep,
+            cancel_step: fmi2CancelStep,
+            get_status: fmi2GetStatus,
             get_real_status: fmi2GetRealStatus,
+            get_integer_status: fmi2GetIntegerStatus,
+            get_boolean_status: fmi2GetBooleanStatus,
+            get_string_status: fmi2GetStringStatus,
         }
     };
 }
@@ -198,7 +226,8 @@ pub struct Harness {
     /// The instance; NULL if `fmi2Instantiate` refused.
     pub c: fmi2Component,
     pub rec: Box<Recorder>,
-    api: &'static Api,
+    /// The functions of the FMU, for the calls the helpers do not cover.
+    pub api: &'static Api,
 }
 
 impl Harness {
@@ -295,6 +324,10 @@ impl Harness {
     pub fn set_real(&self, vr: u32, x: f64) -> fmi2Status {
         unsafe { (self.api.set_real)(self.c, &vr, 1, &x) }
     }
+    /// `fmi2SetInteger` of one variable.
+    pub fn set_int(&self, vr: u32, x: i32) -> fmi2Status {
+        unsafe { (self.api.set_integer)(self.c, &vr, 1, &x) }
+    }
     /// `fmi2SetBoolean` of one variable.
     pub fn set_bool(&self, vr: u32, b: bool) -> fmi2Status {
         unsafe { (self.api.set_boolean)(self.c, &vr, 1, &(b as fmi2Boolean)) }
@@ -316,82 +349,4 @@ impl Drop for Harness {
         // SAFETY: `c` is NULL (a no-op) or this harness's instance, freed once.
         unsafe { (self.api.free_instance)(self.c) };
     }
-}
-
-/// Fails unless the file at `path` (a checked-in model description) is
-/// exactly `generated`; with `UPDATE_MODEL_DESCRIPTION=1` in the environment
-/// it is rewritten first. The failure says how to regenerate it, with the
-/// package and test named in `regenerate_with` (e.g. `-p my-fmu --test model_description`).
-pub fn assert_generated_file_is_current(path: &Path, generated: &str, regenerate_with: &str) {
-    if std::env::var_os("UPDATE_MODEL_DESCRIPTION").is_some_and(|v| v == "1") {
-        std::fs::write(path, generated).unwrap();
-    }
-    let on_disk = std::fs::read_to_string(path).unwrap_or_default();
-    assert!(
-        on_disk == generated,
-        "{} is out of date with the variable table; regenerate it with\n  \
-         UPDATE_MODEL_DESCRIPTION=1 cargo test {regenerate_with}",
-        path.display()
-    );
-}
-
-/// Runs `instances` instances for `steps` steps each, first one after
-/// another, then spread over `threads` threads that start together and
-/// interleave their instances step by step, and asserts that every instance
-/// gave the same results both times. Instances are made and dropped on the
-/// thread that steps them, as an importer would. `make(k)` builds instance
-/// `k`; `step(&instance, k, j)` runs step `j` and returns what is compared.
-/// Returns the sequential results, for the caller's own checks (such as that
-/// the instances differ at all, without which equality proves nothing).
-pub fn assert_threads_match_sequential<I, R>(
-    instances: usize,
-    threads: usize,
-    steps: usize,
-    make: impl Fn(usize) -> I + Sync,
-    step: impl Fn(&I, usize, usize) -> R + Sync,
-) -> Vec<Vec<R>>
-where
-    R: PartialEq + Send,
-{
-    let sequential: Vec<Vec<R>> = (0..instances)
-        .map(|k| {
-            let inst = make(k);
-            (0..steps).map(|j| step(&inst, k, j)).collect()
-        })
-        .collect();
-    let barrier = std::sync::Barrier::new(threads);
-    let (make, step) = (&make, &step);
-    let mut threaded: Vec<(usize, Vec<R>)> = std::thread::scope(|s| {
-        let workers: Vec<_> = (0..threads)
-            .map(|w| {
-                let barrier = &barrier;
-                s.spawn(move || {
-                    barrier.wait();
-                    let mine: Vec<usize> = (w..instances).step_by(threads).collect();
-                    let handles: Vec<I> = mine.iter().map(|&k| make(k)).collect();
-                    let mut outs: Vec<Vec<R>> =
-                        mine.iter().map(|_| Vec::with_capacity(steps)).collect();
-                    for j in 0..steps {
-                        for (i, (&k, h)) in mine.iter().zip(&handles).enumerate() {
-                            outs[i].push(step(h, k, j));
-                        }
-                    }
-                    mine.into_iter().zip(outs).collect::<Vec<_>>()
-                })
-            })
-            .collect();
-        workers
-            .into_iter()
-            .flat_map(|w| w.join().expect("worker panicked"))
-            .collect()
-    });
-    threaded.sort_by_key(|(k, _)| *k);
-    assert_eq!(threaded.len(), instances);
-    for (k, r) in threaded {
-        assert!(
-            r == sequential[k],
-            "instance {k}: results differ from the sequential run"
-        );
-    }
-    sequential
 }

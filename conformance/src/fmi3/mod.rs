@@ -1,13 +1,17 @@
-//! Test support for tests that drive an FMI 3.0 FMU through its exported C
-//! functions the way an importer does: a `logMessage` callback that records
-//! every message ([`Recorder`]) and an instance with the checks every such
-//! test makes ([`Harness`]). The FMI 3.0 log callback is an ordinary C
-//! function (FMI 2.0's was variadic), so no ABI assumption is needed here.
-use crate::types::*;
+//! Driving an FMI 3.0 FMU through its exported C functions the way an
+//! importer does: a `logMessage` callback that records every message
+//! ([`Recorder`]), the table of the FMU's `fmi3*` functions ([`Api`],
+//! gathered by [`fmi3_api!`](crate::fmi3_api)), and an instance with the
+//! checks every such test makes ([`Harness`]). [`suite`] is the conformance
+//! suite built on them. The FMI 3.0 log callback is an ordinary C function
+//! (FMI 2.0's was variadic), so no ABI assumption is needed here.
+use ::fmi3::types::*;
 use libc::{c_char, c_void, size_t};
-use std::ffi::{CStr, CString};
+use std::ffi::CString;
 use std::ptr;
 use std::sync::Mutex;
+
+pub mod suite;
 
 /// One `logMessage` call.
 #[derive(Clone, Debug, PartialEq)]
@@ -25,14 +29,6 @@ pub struct Recorder {
     pub messages: Mutex<Vec<Message>>,
 }
 
-unsafe fn text(p: *const c_char) -> String {
-    if p.is_null() {
-        "<NULL>".into()
-    } else {
-        CStr::from_ptr(p).to_string_lossy().into_owned()
-    }
-}
-
 /// The `fmi3LogMessageCallback` of a [`Recorder`] passed as the environment.
 ///
 /// # Safety
@@ -47,8 +43,8 @@ pub unsafe extern "C" fn record(
     let m = Message {
         env: env as usize,
         status,
-        category: text(category),
-        text: text(message),
+        category: crate::fmi2::text(category),
+        text: crate::fmi2::text(message),
     };
     rec.messages.lock().unwrap().push(m);
 }
@@ -75,9 +71,20 @@ impl Recorder {
     }
 }
 
-/// The exported functions a [`Harness`] calls, gathered by
-/// [`testing_api3!`](crate::testing_api3) where the `fmi3*` items are in scope.
+type I = fmi3Instance;
+type S = fmi3Status;
+type Vr = *const fmi3ValueReference;
+type Get<T> = unsafe extern "C" fn(I, Vr, size_t, *mut T, size_t) -> S;
+type Set<T> = unsafe extern "C" fn(I, Vr, size_t, *const T, size_t) -> S;
+type Derivative =
+    unsafe extern "C" fn(I, Vr, size_t, Vr, size_t, *const f64, size_t, *mut f64, size_t) -> S;
+
+/// The exported `fmi3*` functions of the FMU under test that the tests and
+/// the suite call (one at least for every entry of the state table),
+/// gathered by [`fmi3_api!`](crate::fmi3_api) where they are in scope.
 pub struct Api {
+    pub get_version: unsafe extern "C" fn() -> *const c_char,
+    pub set_debug_logging: unsafe extern "C" fn(I, fmi3Boolean, size_t, *const fmi3String) -> S,
     pub instantiate: unsafe extern "C" fn(
         fmi3String,
         fmi3String,
@@ -91,79 +98,106 @@ pub struct Api {
         fmi3InstanceEnvironment,
         fmi3LogMessageCallback,
         fmi3IntermediateUpdateCallback,
-    ) -> fmi3Instance,
-    pub free_instance: unsafe extern "C" fn(fmi3Instance),
-    pub enter_initialization_mode: unsafe extern "C" fn(
-        fmi3Instance,
-        fmi3Boolean,
-        fmi3Float64,
-        fmi3Float64,
-        fmi3Boolean,
-        fmi3Float64,
-    ) -> fmi3Status,
-    pub exit_initialization_mode: unsafe extern "C" fn(fmi3Instance) -> fmi3Status,
-    pub get_float64: unsafe extern "C" fn(
-        fmi3Instance,
-        *const fmi3ValueReference,
-        size_t,
-        *mut fmi3Float64,
-        size_t,
-    ) -> fmi3Status,
-    pub get_int32: unsafe extern "C" fn(
-        fmi3Instance,
-        *const fmi3ValueReference,
-        size_t,
-        *mut fmi3Int32,
-        size_t,
-    ) -> fmi3Status,
-    pub get_boolean: unsafe extern "C" fn(
-        fmi3Instance,
-        *const fmi3ValueReference,
-        size_t,
+    ) -> I,
+    pub free_instance: unsafe extern "C" fn(I),
+    pub enter_initialization_mode:
+        unsafe extern "C" fn(I, fmi3Boolean, f64, f64, fmi3Boolean, f64) -> S,
+    pub exit_initialization_mode: unsafe extern "C" fn(I) -> S,
+    pub enter_event_mode: unsafe extern "C" fn(I) -> S,
+    pub terminate: unsafe extern "C" fn(I) -> S,
+    pub reset: unsafe extern "C" fn(I) -> S,
+    pub get_float64: Get<fmi3Float64>,
+    pub get_int32: Get<fmi3Int32>,
+    pub get_boolean: Get<fmi3Boolean>,
+    pub get_string: Get<fmi3String>,
+    pub set_float64: Set<fmi3Float64>,
+    pub set_int32: Set<fmi3Int32>,
+    pub set_boolean: Set<fmi3Boolean>,
+    pub set_string: Set<fmi3String>,
+    pub get_clock: unsafe extern "C" fn(I, Vr, size_t, *mut fmi3Clock) -> S,
+    pub set_clock: unsafe extern "C" fn(I, Vr, size_t, *const fmi3Clock) -> S,
+    pub get_number_of_variable_dependencies:
+        unsafe extern "C" fn(I, fmi3ValueReference, *mut size_t) -> S,
+    pub get_fmu_state: unsafe extern "C" fn(I, *mut fmi3FMUState) -> S,
+    pub set_fmu_state: unsafe extern "C" fn(I, fmi3FMUState) -> S,
+    pub free_fmu_state: unsafe extern "C" fn(I, *mut fmi3FMUState) -> S,
+    pub serialized_fmu_state_size: unsafe extern "C" fn(I, fmi3FMUState, *mut size_t) -> S,
+    pub serialize_fmu_state: unsafe extern "C" fn(I, fmi3FMUState, *mut fmi3Byte, size_t) -> S,
+    pub deserialize_fmu_state:
+        unsafe extern "C" fn(I, *const fmi3Byte, size_t, *mut fmi3FMUState) -> S,
+    pub get_directional_derivative: Derivative,
+    pub get_adjoint_derivative: Derivative,
+    pub enter_configuration_mode: unsafe extern "C" fn(I) -> S,
+    pub exit_configuration_mode: unsafe extern "C" fn(I) -> S,
+    pub get_shift_decimal: unsafe extern "C" fn(I, Vr, size_t, *mut f64) -> S,
+    pub set_shift_decimal: unsafe extern "C" fn(I, Vr, size_t, *const f64) -> S,
+    pub evaluate_discrete_states: unsafe extern "C" fn(I) -> S,
+    pub update_discrete_states: unsafe extern "C" fn(
+        I,
         *mut fmi3Boolean,
-        size_t,
-    ) -> fmi3Status,
-    pub set_float64: unsafe extern "C" fn(
-        fmi3Instance,
-        *const fmi3ValueReference,
-        size_t,
-        *const fmi3Float64,
-        size_t,
-    ) -> fmi3Status,
-    pub set_boolean: unsafe extern "C" fn(
-        fmi3Instance,
-        *const fmi3ValueReference,
-        size_t,
-        *const fmi3Boolean,
-        size_t,
-    ) -> fmi3Status,
+        *mut fmi3Boolean,
+        *mut fmi3Boolean,
+        *mut fmi3Boolean,
+        *mut fmi3Boolean,
+        *mut f64,
+    ) -> S,
+    pub enter_step_mode: unsafe extern "C" fn(I) -> S,
+    pub get_output_derivatives:
+        unsafe extern "C" fn(I, Vr, size_t, *const fmi3Int32, *mut f64, size_t) -> S,
     pub do_step: unsafe extern "C" fn(
-        fmi3Instance,
-        fmi3Float64,
-        fmi3Float64,
+        I,
+        f64,
+        f64,
         fmi3Boolean,
         *mut fmi3Boolean,
         *mut fmi3Boolean,
         *mut fmi3Boolean,
-        *mut fmi3Float64,
-    ) -> fmi3Status,
+        *mut f64,
+    ) -> S,
 }
 
-/// The [`Api`] of the `fmi3*` functions in scope:
-/// `static API: fmi3::testing::Api = fmi3::testing_api3!();`.
+/// The [`Api`](crate::fmi3::Api) of the `fmi3*` functions in scope:
+/// `static API: conformance::fmi3::Api = conformance::fmi3_api!();`.
 #[macro_export]
-macro_rules! testing_api3 {
+macro_rules! fmi3_api {
     () => {
-        $crate::testing::Api {
+        $crate::fmi3::Api {
+            get_version: fmi3GetVersion,
+            set_debug_logging: fmi3SetDebugLogging,
             instantiate: fmi3InstantiateCoSimulation,
             free_instance: fmi3FreeInstance,
             enter_initialization_mode: fmi3EnterInitializationMode,
             exit_initialization_mode: fmi3ExitInitializationMode,
+            enter_event_mode: fmi3EnterEventMode,
+            terminate: fmi3Terminate,
+            reset: fmi3Reset,
             get_float64: fmi3GetFloat64,
             get_int32: fmi3GetInt32,
             get_boolean: fmi3GetBoolean,
+            get_string: fmi3GetString,
             set_float64: fmi3SetFloat64,
+            set_int32: fmi3SetInt32,
             set_boolean: fmi3SetBoolean,
+            set_string: fmi3SetString,
+            get_clock: fmi3GetClock,
+            set_clock: fmi3SetClock,
+            get_number_of_variable_dependencies: fmi3GetNumberOfVariableDependencies,
+            get_fmu_state: fmi3GetFMUState,
+            set_fmu_state: fmi3SetFMUState,
+            free_fmu_state: fmi3FreeFMUState,
+            serialized_fmu_state_size: fmi3SerializedFMUStateSize,
+            serialize_fmu_state: fmi3SerializeFMUState,
+            deserialize_fmu_state: fmi3DeserializeFMUState,
+            get_directional_derivative: fmi3GetDirectionalDerivative,
+            get_adjoint_derivative: fmi3GetAdjointDerivative,
+            enter_configuration_mode: fmi3EnterConfigurationMode,
+            exit_configuration_mode: fmi3ExitConfigurationMode,
+            get_shift_decimal: fmi3GetShiftDecimal,
+            set_shift_decimal: fmi3SetShiftDecimal,
+            evaluate_discrete_states: fmi3EvaluateDiscreteStates,
+            update_discrete_states: fmi3UpdateDiscreteStates,
+            enter_step_mode: fmi3EnterStepMode,
+            get_output_derivatives: fmi3GetOutputDerivatives,
             do_step: fmi3DoStep,
         }
     };
@@ -174,7 +208,8 @@ pub struct Harness {
     /// The instance; NULL if the FMU refused.
     pub c: fmi3Instance,
     pub rec: Box<Recorder>,
-    api: &'static Api,
+    /// The functions of the FMU, for the calls the helpers do not cover.
+    pub api: &'static Api,
 }
 
 impl Harness {
@@ -271,11 +306,14 @@ impl Harness {
     pub fn set_float64(&self, vr: u32, x: f64) -> fmi3Status {
         unsafe { (self.api.set_float64)(self.c, &vr, 1, &x, 1) }
     }
+    pub fn set_int32(&self, vr: u32, x: i32) -> fmi3Status {
+        unsafe { (self.api.set_int32)(self.c, &vr, 1, &x, 1) }
+    }
     pub fn set_bool(&self, vr: u32, b: bool) -> fmi3Status {
         unsafe { (self.api.set_boolean)(self.c, &vr, 1, &(b as fmi3Boolean), 1) }
     }
     /// `fmi3DoStep(t, h)`; also returns `lastSuccessfulTime` and checks the
-    /// three flags this FMU never raises.
+    /// three flags this layer never raises.
     pub fn step_at(&self, t: f64, h: f64) -> (fmi3Status, f64) {
         let (mut ev, mut term, mut early, mut last) = (7u8, 7u8, 7u8, f64::NAN);
         let s = unsafe {
