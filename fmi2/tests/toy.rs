@@ -3,8 +3,8 @@
 //! instances, and panic containment.
 #![allow(non_upper_case_globals)]
 
-use fmi2::clock::TickClock;
 use conformance::fmi2::{Api, Harness, Recorder};
+use fmi2::clock::TickClock;
 use fmi2::types::*;
 use fmi2::variables::units;
 use fmi2::{
@@ -216,7 +216,11 @@ static API: Api = conformance::fmi2_api!();
 
 // The generic conformance suite, with the toy's ways into StepFailed (mode 3
 // discards every step) and Fatal (a panic on demand).
-conformance::fmi2_conformance!(Toy, step_failed = discard_next_step, fatal = panic_in_next_step);
+conformance::fmi2_conformance!(
+    Toy,
+    step_failed = discard_next_step,
+    fatal = panic_in_next_step
+);
 
 fn discard_next_step(f: &Harness) {
     f.ok(f.set_int(MODE, 3));

@@ -6,6 +6,7 @@
 //! binary, as the real FMUs do, so the two versions are compared on it.
 #![allow(non_upper_case_globals)]
 
+use conformance::fmi3::{record, Api, Harness, Recorder};
 use fmi2::clock::TickClock;
 use fmi2::variables::units;
 use fmi2::{
@@ -13,7 +14,6 @@ use fmi2::{
     Variability, Variable,
 };
 use fmi3::state::{is_allowed, Function, State};
-use conformance::fmi3::{record, Api, Harness, Recorder};
 use fmi3::types::*;
 use fmi3Status::*;
 use serde::{Deserialize, Serialize};
@@ -199,7 +199,11 @@ static API: Api = conformance::fmi3_api!();
 
 // The generic conformance suite, with the toy's ways into Step Discarded
 // (mode 3 discards every step) and Fatal (a panic on demand).
-conformance::fmi3_conformance!(Toy, step_discarded = discard_next_step, fatal = panic_in_next_step);
+conformance::fmi3_conformance!(
+    Toy,
+    step_discarded = discard_next_step,
+    fatal = panic_in_next_step
+);
 
 fn discard_next_step(f: &Harness) {
     f.ok(f.set_int32(MODE, 3));

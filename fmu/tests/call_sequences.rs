@@ -1,11 +1,33 @@
 //! Random call sequences against the FMI state machine (see
-//! `support/calls.rs` for what is generated and checked). CI runs the
-//! default number of cases; a long run by hand:
+//! `conformance::fmi2::random` for what is generated and checked). CI runs
+//! the default number of cases; a long run by hand:
 //! `PROPTEST_CASES=200000 cargo test --release -p mechanoreception-fmu --test call_sequences`.
-#[path = "support/calls.rs"]
-mod calls;
+#![allow(non_upper_case_globals)]
 
+use conformance::fmi2::random::{Fuzzer, Stats, StepLimit};
+use conformance::fmi2::Api;
+use mechanoreception::*;
 use proptest::prelude::*;
+use std::sync::OnceLock;
+
+static API: Api = conformance::fmi2_api!();
+
+/// The checker of this FMU: the estimator refuses a step of more than
+/// `MAX_TICKS_PER_STEP` internal periods of observer.dt (1 ms at its start
+/// value), so the harness also tries steps beyond that limit.
+fn fuzzer() -> &'static Fuzzer<Mechanoreception> {
+    static FUZZER: OnceLock<Fuzzer<Mechanoreception>> = OnceLock::new();
+    FUZZER.get_or_init(|| {
+        Fuzzer::new(
+            &API,
+            Some(StepLimit {
+                period: 1e-3,
+                parameter: "observer.dt",
+                max_ticks: mechanoreception::model::MAX_TICKS_PER_STEP as f64,
+            }),
+        )
+    })
+}
 
 /// Cases per run: `PROPTEST_CASES` or 3000.
 fn cases() -> u32 {
@@ -20,7 +42,7 @@ proptest! {
 
     #[test]
     fn random_call_sequences_follow_the_state_machine(data in proptest::collection::vec(any::<u8>(), 0..2000)) {
-        calls::Harness::run(&data);
+        fuzzer().run(&data);
     }
 }
 
@@ -32,11 +54,12 @@ fn harness_counts_a_known_sequence() {
         0u8, 0, 0, 0, 0, 0, 0, 0, // any op on empty slot 0 instantiates it (all defaults)
         0, 0, 1, // guided: fmi2EnterInitializationMode
         0, 0, // guided: fmi2ExitInitializationMode
-        0, 0, 4, 0, 0, 0, // guided: fmi2SetReal(P1, P2), fmi2DoStep(t, 1 ms)
-        208, 0, 1, 3, 0, // any call: fmi2DoStep(t, -1 ms), an error
+        // guided: fmi2SetReal of the three Real inputs (P1, P2, gravity_dir;
+        // one byte each), fmi2DoStep(t, 1 ms)
+        0, 0, 4, 0, 0, 0, 0, 208, 0, 1, 3, 0, // any call: fmi2DoStep(t, -1 ms), an error
         0, 0, 0, // guided in state Error: fmi2Reset
     ];
-    let stats = calls::Harness::run(&seq);
+    let stats = fuzzer().run(&seq);
     assert_eq!(stats.instances, 1, "{stats:?}");
     assert_eq!((stats.steps, stats.errors), (1, 1), "{stats:?}");
     // 7 calls above, then the reset check: fmi2Reset and the valid run
@@ -56,12 +79,12 @@ fn statistics_of_random_inputs() {
         state ^= state << 17;
         state
     };
-    let mut total = calls::Stats::default();
+    let mut total = Stats::default();
     let cases = 3000;
     for _ in 0..cases {
         let len = (next() % 2000) as usize;
         let data: Vec<u8> = (0..len).map(|_| next() as u8).collect();
-        total += calls::Harness::run(&data);
+        total += fuzzer().run(&data);
     }
     eprintln!("{cases} cases: {total:?}");
 }

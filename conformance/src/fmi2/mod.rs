@@ -18,6 +18,7 @@ use std::ffi::{CStr, CString};
 use std::ptr;
 use std::sync::Mutex;
 
+pub mod random;
 pub mod suite;
 
 /// One logger call.

@@ -1,18 +1,20 @@
-//! Call-sequence conformance harness for the Mechanoreception FMU, shared by
-//! the property test (`fmu/tests/call_sequences.rs`, run by CI) and the
-//! libFuzzer target (`fuzz/fuzz_targets/call_sequence.rs`).
+//! Random call sequences against the FMI 2.0 state machine, for any FMU:
+//! the property test of an FMU crate (`fmu/tests/call_sequences.rs`) and
+//! the libFuzzer target (`fuzz/fuzz_targets/call_sequence.rs`) run it.
 //!
 //! A byte string is decoded into a sequence of calls of the exported `fmi2*`
-//! functions, made the way a careless or hostile importer would make them:
-//! random order, several instances, NULL pointers, unknown and mistyped value
-//! references, NaN and infinite values, zero, negative, huge and tiny step
-//! sizes, wrong GUIDs and instance names, stale and foreign FMU states,
-//! damaged blobs. Every return code is compared with an expectation computed
-//! by [`Expected`], a model of the Co-Simulation state machine written here
-//! from the standard's table (FMI 2.0.4 §4.2.4) and its per-variable set
-//! rules, not from the layer's own table. Where the outcome depends on the
-//! estimator's parameter validation (a parameter set to a new value), either
-//! `fmi2OK` or `fmi2Error` is accepted and the model follows the answer.
+//! functions ([`Api`]), made the way a careless or hostile importer would
+//! make them: random order, several instances, NULL pointers, unknown and
+//! mistyped value references, NaN and infinite values, zero, negative, huge
+//! and tiny step sizes, wrong GUIDs and instance names, stale and foreign
+//! FMU states, damaged blobs. Every return code is compared with an
+//! expectation computed from the layer's state table (`fmi2::state`) and
+//! the per-variable rules of the model's variable table
+//! (`Variable::settable`, `Variable::check_range`), the same single source
+//! of the rules as [`super::suite`], which checks the table cell by cell.
+//! Where the outcome depends on the model's own validation (a parameter set
+//! to a new value, a step near the stop time), either `fmi2OK` or
+//! `fmi2Error` is accepted and the model follows the answer.
 //!
 //! Checked after every call: the status is the expected one; `fmi2Fatal`
 //! (what a contained panic becomes) never appears; an `fmi2Error` is
@@ -23,26 +25,37 @@
 //! undefined by the standard); stale *state* pointers are, because the layer
 //! promises to refuse them.
 // `!(x <= tol)` on purpose: NaN must fail the check.
-#![allow(dead_code, non_upper_case_globals, clippy::neg_cmp_op_on_partial_ord)]
+#![allow(clippy::neg_cmp_op_on_partial_ord)]
 
-use conformance::fmi2::Recorder;
-use fmi2::types::*;
-use fmi2::variables::{Causality, VarType, Variability};
-use mechanoreception::variables::VARIABLES;
-use mechanoreception::*;
-use std::ffi::{c_char, CStr};
+use super::suite::{Fmu, Input};
+use super::{Api, Recorder};
+use ::fmi2::state::{is_allowed, Function, State};
+use ::fmi2::types::*;
+use ::fmi2::variables::{Causality, Value, VarType, Variable};
+use ::fmi2::Model;
+use std::ffi::{c_char, CStr, CString};
+use std::marker::PhantomData;
 use std::ptr;
+use std::sync::OnceLock;
 
 use fmi2Status::*;
 
 /// Instances alive at once.
 const SLOTS: usize = 3;
-/// The estimator's internal period (observer.dt), s.
-const DT: f64 = 1e-3;
-/// The layer's limit on internal periods per step (`MAX_TICKS_PER_STEP`).
-const MAX_TICKS: f64 = 1e7;
 /// `TIME_REL_TOL` of the layer, for the comparison of time points.
-const TIME_TOL: f64 = 1e-10;
+const TIME_TOL: f64 = ::fmi2::instance::TIME_REL_TOL;
+
+/// A model's limit on the internal periods of one step, where it has one:
+/// a step over it is refused, so the harness can try huge steps.
+#[derive(Clone, Copy, Debug)]
+pub struct StepLimit {
+    /// The internal period at its start value, s.
+    pub period: f64,
+    /// The parameter that sets the period (after a change the limit is unknown).
+    pub parameter: &'static str,
+    /// Internal periods allowed per step.
+    pub max_ticks: f64,
+}
 
 /// Reads choices from the fuzz input; exhausted input reads as zeros.
 pub struct Bytes<'a> {
@@ -86,53 +99,20 @@ impl<'a> Bytes<'a> {
 enum Expect {
     Ok,
     Err,
-    /// Depends on the estimator's validation of a new parameter value.
+    /// Depends on the model's validation of a new parameter value.
     Either,
     /// `fmi2Discard`: a status the slave cannot deliver (FMI 2.0.5 §4.2.3);
     /// nothing changes, the state included.
     Discard,
 }
 
-/// The states of §4.2.4 this model can reach (it never discards a step,
-/// runs asynchronously or fails fatally).
-#[derive(Clone, Copy, Debug, PartialEq)]
-enum S {
-    Instantiated,
-    Init,
-    StepComplete,
-    Terminated,
-    Error,
-}
-
-impl S {
-    /// The columns of the standard's table, one function at a time.
-    fn may_setup(self) -> bool {
-        self == S::Instantiated
-    }
-    fn may_get(self) -> bool {
-        matches!(self, S::Init | S::StepComplete | S::Terminated | S::Error)
-    }
-    fn may_set(self) -> bool {
-        matches!(self, S::Instantiated | S::Init | S::StepComplete)
-    }
-    fn may_terminate(self) -> bool {
-        self == S::StepComplete
-    }
-    fn may_status(self) -> bool {
-        matches!(self, S::StepComplete | S::Terminated)
-    }
-    fn may_get_directional(self) -> bool {
-        self != S::Instantiated
-    }
-    fn may_get_output_derivatives(self) -> bool {
-        matches!(self, S::StepComplete | S::Terminated | S::Error)
-    }
-}
-
 /// The part of an instance an FMU state captures.
 #[derive(Clone, Copy, Debug)]
 struct Expected {
-    s: S,
+    /// The state of the table; StepFailed only for a model that may
+    /// discard a step, Fatal never (it fails the check), and the layer
+    /// never runs asynchronously.
+    s: State,
     /// Communication time, summed naively (the FMU's compensated sum differs
     /// by rounding only, far below the comparison tolerance).
     t: f64,
@@ -140,23 +120,26 @@ struct Expected {
     stop: Option<f64>,
     /// A parameter was given a value other than its start value before
     /// initialization: whether `fmi2ExitInitializationMode` accepts it is
-    /// the estimator's business.
+    /// the model's business.
     params_changed: bool,
-    /// observer.dt was changed: the number of internal periods of a step,
-    /// and so the per-step limit, is no longer known.
+    /// The parameter of the [`StepLimit`] was changed: the number of
+    /// internal periods of a step, and so the limit, is no longer known.
     dt_changed: bool,
 }
 
 impl Expected {
     fn fresh() -> Self {
         Expected {
-            s: S::Instantiated,
+            s: State::Instantiated,
             t: 0.0,
             start: 0.0,
             stop: None,
             params_changed: false,
             dt_changed: false,
         }
+    }
+    fn may(&self, f: Function) -> bool {
+        is_allowed(f, self.s)
     }
 }
 
@@ -185,6 +168,8 @@ pub struct Stats {
     pub errors: u64,
     pub either: u64,
     pub steps: u64,
+    /// Steps the model discarded (only with `Fuzzer::may_discard`).
+    pub discards: u64,
     pub instances: u64,
 }
 
@@ -195,81 +180,184 @@ impl std::ops::AddAssign for Stats {
         self.errors += o.errors;
         self.either += o.either;
         self.steps += o.steps;
+        self.discards += o.discards;
         self.instances += o.instances;
     }
 }
 
-fn vars_of(ty: VarType) -> Vec<&'static fmi2::Variable<Mechanoreception>> {
-    VARIABLES.iter().filter(|v| v.var_type() == ty).collect()
+/// The random-sequence checker of one FMU: its description, and the
+/// outputs of the fixed valid run of a fresh instance, made once.
+pub struct Fuzzer<M: Model> {
+    fmu: Fmu,
+    limit: Option<StepLimit>,
+    /// The model may discard a step it cannot take (see [`Fuzzer::may_discard`]).
+    may_discard: bool,
+    /// Start value of every Real, Integer and Boolean variable, by reference.
+    starts: Vec<(u32, f64)>,
+    unknown_vrs: Vec<u32>,
+    reference: OnceLock<Vec<u64>>,
+    model: PhantomData<fn() -> M>,
 }
 
-fn var(vr: u32) -> Option<&'static fmi2::Variable<Mechanoreception>> {
-    VARIABLES.iter().find(|v| v.vr == vr)
-}
-
-/// The start value of a Real/Integer variable as declared.
-fn start_value(v: &fmi2::Variable<Mechanoreception>) -> f64 {
-    let m = fmi2::default_model::<Mechanoreception>().expect("defaults");
-    match &v.access {
-        fmi2::Access::Real { get, .. } => get(&m),
-        fmi2::Access::Integer { get, .. } => get(&m) as f64,
-        fmi2::Access::Boolean { get, .. } => get(&m) as i32 as f64,
-        _ => f64::NAN,
+impl<M: Model> Fuzzer<M> {
+    /// The checker of model `M`, whose `fmi2*` functions are `api`.
+    pub fn new(api: &'static Api, limit: Option<StepLimit>) -> Self {
+        let fmu = Fmu::of::<M>(api, None, None);
+        let defaults = ::fmi2::default_model::<M>().expect("the model's start values");
+        let starts = M::variables()
+            .iter()
+            .filter_map(|v| match v.read(&defaults) {
+                Value::Real(x) => Some((v.vr, x)),
+                Value::Integer(i) => Some((v.vr, i as f64)),
+                Value::Boolean(b) => Some((v.vr, b as i32 as f64)),
+                Value::String(_) => None,
+            })
+            .collect();
+        let top = M::variables().iter().map(|v| v.vr).max().unwrap_or(0);
+        let unknown_vrs = [top + 1, top + 1000, u32::MAX - 1, u32::MAX]
+            .into_iter()
+            .filter(|vr| !M::variables().iter().any(|v| v.vr == *vr))
+            .collect();
+        Fuzzer {
+            fmu,
+            limit,
+            may_discard: false,
+            starts,
+            unknown_vrs,
+            reference: OnceLock::new(),
+            model: PhantomData,
+        }
     }
-}
 
-/// §4.2.4 for Co-Simulation: which variables an importer may set in a
-/// state. Parameters and inputs have `initial = exact` (the default), the
-/// outputs are calculated and never settable.
-fn settable(v: &fmi2::Variable<Mechanoreception>, s: S) -> bool {
-    let input = v.causality == Causality::Input;
-    let parameter = v.causality == Causality::Parameter;
-    match s {
-        S::Instantiated | S::Init => input || parameter,
-        S::StepComplete => input || (parameter && v.variability == Variability::Tunable),
-        _ => false,
+    /// For a model that may answer a step it cannot take with
+    /// `fmi2Discard` (an integrator that gives up on wild inputs): such a
+    /// step is accepted, with a message naming it, and leaves the instance
+    /// in StepFailed. Without this a discarded step fails the check.
+    pub fn may_discard(mut self) -> Self {
+        self.may_discard = true;
+        self
     }
-}
 
-/// The declared range; a parameter must also not be NaN.
-fn in_range(v: &fmi2::Variable<Mechanoreception>, x: f64) -> bool {
-    if x.is_nan() && v.causality == Causality::Parameter {
-        return false;
+    /// Runs the calls encoded in `data`, then the reset check, then frees everything.
+    pub fn run(&self, data: &[u8]) -> Stats {
+        let mut h = Harness::new(self);
+        let mut b = Bytes::new(data);
+        let mut n = 0;
+        while !b.done() && n < 400 {
+            h.one(&mut b);
+            n += 1;
+        }
+        h.reset_check();
+        h.finish();
+        h.stats
     }
-    v.min.is_none_or(|m| x >= m) && v.max.is_none_or(|m| x <= m)
-}
 
-/// A value reference: mostly real ones of the wanted type, sometimes another
-/// type's or an unknown one.
-fn pick_vr(b: &mut Bytes, ty: VarType) -> u32 {
-    match b.below(8) {
-        0 => [5, 99, 150, 4242, u32::MAX][b.below(5)],
-        1 => VARIABLES[b.below(VARIABLES.len())].vr,
-        _ => {
-            let vs = vars_of(ty);
-            if vs.is_empty() {
-                VARIABLES[b.below(VARIABLES.len())].vr
-            } else {
-                vs[b.below(vs.len())].vr
+    fn vars_of(&self, ty: VarType) -> Vec<&'static Variable<M>> {
+        M::variables()
+            .iter()
+            .filter(|v| v.var_type() == ty)
+            .collect()
+    }
+
+    fn var(&self, vr: u32) -> Option<&'static Variable<M>> {
+        M::variables().iter().find(|v| v.vr == vr)
+    }
+
+    /// The start value of a Real/Integer/Boolean variable as declared.
+    fn start_value(&self, v: &Variable<M>) -> f64 {
+        self.starts
+            .iter()
+            .find(|(vr, _)| *vr == v.vr)
+            .map_or(f64::NAN, |(_, x)| *x)
+    }
+
+    /// A value reference: mostly real ones of the wanted type, sometimes
+    /// another type's or an unknown one.
+    fn pick_vr(&self, b: &mut Bytes, ty: VarType) -> u32 {
+        let all = M::variables();
+        match b.below(8) {
+            0 => self.unknown_vrs[b.below(self.unknown_vrs.len())],
+            1 => all[b.below(all.len())].vr,
+            _ => {
+                let vs = self.vars_of(ty);
+                if vs.is_empty() {
+                    all[b.below(all.len())].vr
+                } else {
+                    vs[b.below(vs.len())].vr
+                }
             }
         }
     }
+
+    /// A Real value for variable `vr`.
+    fn pick_real(&self, b: &mut Bytes, vr: u32) -> f64 {
+        let start = self.var(vr).map_or(1.0, |v| self.start_value(v));
+        match b.below(12) {
+            0 => f64::NAN,
+            1 => f64::INFINITY,
+            2 => f64::NEG_INFINITY,
+            3 => 0.0,
+            4 => -1.0,
+            5 => 1e300,
+            6 => -0.0,
+            7 => b.raw_f64(),
+            8 => start * (1.0 + 0.01 * (b.byte() as f64 - 128.0) / 128.0),
+            _ => start,
+        }
+    }
+
+    /// A step size, mostly a few default steps, sometimes a broken one; a
+    /// huge one only for a model with a [`StepLimit`] (which refuses it
+    /// quickly; another model would integrate it).
+    fn pick_step(&self, b: &mut Bytes) -> f64 {
+        let h = self.fmu.step;
+        match b.below(16) {
+            0 => 0.0,
+            1 => -h,
+            2 => f64::NAN,
+            3 => f64::INFINITY,
+            4 => self
+                .limit
+                .map_or(20.0 * h, |l| 10.0 * l.max_ticks * l.period),
+            5 => 5e-324,
+            6 => -0.0,
+            7 => 50.0 * h,
+            8 => 0.3 * h,
+            9 => 2.5 * h,
+            10 => 0.1 * h,
+            _ => h,
+        }
+    }
+
+    /// Values for the Real inputs near their start values (`u` in 0..=1
+    /// sets how far), within their ranges.
+    fn inputs_near_start(&self, u: &[f64]) -> (Vec<u32>, Vec<f64>) {
+        let mut vrs = Vec::new();
+        let mut vals = Vec::new();
+        for (input, u) in self
+            .fmu
+            .inputs
+            .iter()
+            .filter_map(real_input)
+            .zip(u.iter().cycle())
+        {
+            let (vr, start, min, max) = input;
+            vrs.push(vr);
+            vals.push((start * (1.0 + 0.1 * u)).clamp(min, max));
+        }
+        (vrs, vals)
+    }
 }
 
-/// A Real value for variable `vr`.
-fn pick_real(b: &mut Bytes, vr: u32) -> f64 {
-    let start = var(vr).map(start_value).unwrap_or(1.0);
-    match b.below(12) {
-        0 => f64::NAN,
-        1 => f64::INFINITY,
-        2 => f64::NEG_INFINITY,
-        3 => 0.0,
-        4 => -1.0,
-        5 => 1e300,
-        6 => -0.0,
-        7 => b.raw_f64(),
-        8 => start * (1.0 + 0.01 * (b.byte() as f64 - 128.0) / 128.0),
-        _ => start,
+fn real_input(i: &Input) -> Option<(u32, f64, f64, f64)> {
+    match *i {
+        Input::Real {
+            vr,
+            start,
+            min,
+            max,
+        } => Some((vr, start, min, max)),
+        _ => None,
     }
 }
 
@@ -277,48 +365,29 @@ fn pick_time(b: &mut Bytes) -> f64 {
     [0.0, 0.0, 0.0, 1.5, -2.0, 1e6, f64::NAN, f64::INFINITY, -0.0][b.below(9)]
 }
 
-fn pick_step(b: &mut Bytes) -> f64 {
-    match b.below(16) {
-        0 => 0.0,
-        1 => -1e-3,
-        2 => f64::NAN,
-        3 => f64::INFINITY,
-        4 => 1e5, // 10⁸ internal periods: over the limit
-        5 => 5e-324,
-        6 => -0.0,
-        7 => 0.05,
-        8 => 0.3e-3,
-        9 => 2.5e-3,
-        10 => 1e-4,
-        _ => 1e-3,
-    }
-}
-
 /// The calls, in the order the decoder numbers them.
 const N_OPS: usize = 24;
 
-pub struct Harness {
+struct Harness<'f, M: Model> {
+    f: &'f Fuzzer<M>,
+    api: &'static Api,
     slots: Vec<Option<Slot>>,
     /// Serialized states of any instance (all of this FMU: transferable).
     blobs: Vec<Blob>,
-    guid: std::ffi::CString,
-    pub stats: Stats,
+    guid: CString,
+    stats: Stats,
     /// The operation log, printed when a check fails.
     trace: Vec<String>,
 }
 
-impl Default for Harness {
-    fn default() -> Self {
-        Self::new()
-    }
-}
-
-impl Harness {
-    pub fn new() -> Self {
+impl<'f, M: Model> Harness<'f, M> {
+    fn new(f: &'f Fuzzer<M>) -> Self {
         Harness {
+            f,
+            api: f.fmu.api,
             slots: (0..SLOTS).map(|_| None).collect(),
             blobs: Vec::new(),
-            guid: std::ffi::CString::new(guid()).unwrap(),
+            guid: CString::new(f.fmu.guid.clone()).unwrap(),
             stats: Stats::default(),
             trace: Vec::new(),
         }
@@ -345,6 +414,24 @@ impl Harness {
             self.fail(format!(
                 "{fname} failed fatally (a contained panic?): {msgs:?}"
             ));
+        }
+        // A model that may refuse a step (`Fuzzer::may_discard`) returns
+        // fmi2Discard where the step would otherwise succeed: StepFailed,
+        // from which the table leads on.
+        let step_ok = matches!(want, Expect::Ok | Expect::Either);
+        if got == fmi2Discard && fname == "fmi2DoStep" && step_ok && self.f.may_discard {
+            if !msgs.iter().any(|m| {
+                m.status == fmi2Discard as i32 && m.text.starts_with(&format!("{fname}: "))
+            }) {
+                self.fail(format!(
+                    "{fname} returned fmi2Discard without a message naming it: {msgs:?}"
+                ));
+            }
+            self.stats.discards += 1;
+            if let Some(s) = self.slots[k].as_mut() {
+                s.x.s = State::StepFailed;
+            }
+            return false;
         }
         if want == Expect::Discard {
             if got != fmi2Discard {
@@ -393,7 +480,7 @@ impl Harness {
                 ));
             }
             if let Some(s) = self.slots[k].as_mut() {
-                s.x.s = S::Error;
+                s.x.s = State::Error;
             }
         }
         ok
@@ -404,20 +491,6 @@ impl Harness {
     }
     fn x(&mut self, k: usize) -> &mut Expected {
         &mut self.slots[k].as_mut().expect("live slot").x
-    }
-
-    /// Runs the calls encoded in `data`, then the reset check, then frees everything.
-    pub fn run(data: &[u8]) -> Stats {
-        let mut h = Harness::new();
-        let mut b = Bytes::new(data);
-        let mut n = 0;
-        while !b.done() && n < 400 {
-            h.one(&mut b);
-            n += 1;
-        }
-        h.reset_check();
-        h.finish();
-        h.stats
     }
 
     /// One call chosen by the input: about half of them the next step of a
@@ -440,16 +513,17 @@ impl Harness {
 
     /// The call a well-behaved importer would make next.
     fn guided(&mut self, b: &mut Bytes, k: usize) {
+        let api = self.api;
         let x = self.slot(k).x;
         match x.s {
-            S::Instantiated => {
+            State::Instantiated => {
                 if b.flag() {
                     self.simple(k, "fmi2EnterInitializationMode")
                 } else {
                     let c = self.slot(k).c;
                     let stop = [None, Some(0.05), Some(10.0)][b.below(3)];
                     let got = unsafe {
-                        fmi2SetupExperiment(
+                        (api.setup_experiment)(
                             c,
                             fmi2False,
                             0.0,
@@ -464,22 +538,17 @@ impl Harness {
                     }
                 }
             }
-            S::Init => self.simple(k, "fmi2ExitInitializationMode"),
-            S::StepComplete => match b.below(8) {
+            State::InitializationMode => self.simple(k, "fmi2ExitInitializationMode"),
+            State::StepComplete => match b.below(8) {
                 0 => self.get_state(b, k),
                 1 => self.serialize(b, k),
                 2 => self.set_state(b, k),
                 3 => self.get(b, k, VarType::Real),
                 _ => {
                     let c = self.slot(k).c;
-                    let p = [
-                        101_325.0 + 3e4 * (b.byte() as f64 / 255.0),
-                        101_325.0 + 3e3 * (b.byte() as f64 / 255.0),
-                    ];
-                    let got = unsafe { fmi2SetReal(c, [0u32, 1].as_ptr(), 2, p.as_ptr()) };
-                    self.check(k, "fmi2SetReal", got, Expect::Ok);
-                    let h = [1e-3, 0.3e-3, 2.5e-3, 1e-2][b.below(4)];
-                    let got = unsafe { fmi2DoStep(c, x.t, h, fmi2True) };
+                    self.fresh_inputs(b, k);
+                    let h = self.f.fmu.step * [1.0, 0.3, 2.5, 10.0][b.below(4)];
+                    let got = unsafe { (api.do_step)(c, x.t, h, fmi2True) };
                     let past_stop = x
                         .stop
                         .is_some_and(|s| x.t + h > s + 2.0 * TIME_TOL * s.abs().max(h));
@@ -499,13 +568,16 @@ impl Harness {
                     }
                 }
             },
-            S::Terminated | S::Error => {
+            State::StepFailed | State::Terminated | State::Error => {
                 if b.flag() && !self.slot(k).states.is_empty() {
                     self.set_state(b, k)
                 } else {
                     self.simple(k, "fmi2Reset")
                 }
             }
+            // Never entered: no step runs asynchronously, and a Fatal
+            // status fails the check before.
+            other => self.fail(format!("the model reached state {other:?}")),
         }
     }
 
@@ -537,6 +609,7 @@ impl Harness {
     }
 
     fn instantiate(&mut self, b: &mut Bytes, k: usize) {
+        let api = self.api;
         let rec = Box::new(Recorder::default());
         let mut cb = rec.callbacks();
         let cb_kind = if b.rare() { 1 + b.below(2) } else { 0 };
@@ -569,12 +642,13 @@ impl Harness {
             _ => ptr::null(),
         };
         let cbp: *const fmi2CallbackFunctions = if cb_kind == 1 { ptr::null() } else { &cb };
-        let c =
-            unsafe { fmi2Instantiate(name, ty, guid, resources, cbp, fmi2False, b.flag() as i32) };
+        let c = unsafe {
+            (api.instantiate)(name, ty, guid, resources, cbp, fmi2False, b.flag() as i32)
+        };
         let valid = cb_kind == 0 && guid_kind == 0 && name_kind == 0 && ty == fmi2CoSimulation;
         self.stats.calls += 1;
         self.trace.push(format!(
-            "[{k}] fmi2Instantiate(cb {cb_kind}, guid {guid_kind}, name {name_kind}, type {ty}) -> {c:p}"
+            "[{k}] (api.instantiate)(cb {cb_kind}, guid {guid_kind}, name {name_kind}, type {ty}) -> {c:p}"
         ));
         let msgs = rec.take();
         if valid == c.is_null() {
@@ -604,6 +678,7 @@ impl Harness {
     }
 
     fn free(&mut self, k: usize) {
+        let api = self.api;
         let slot = self.slots[k].take().expect("live slot");
         self.trace.push(format!(
             "[{k}] fmi2FreeInstance ({} states outstanding)",
@@ -611,10 +686,11 @@ impl Harness {
         ));
         self.stats.calls += 1;
         // Outstanding states go with the instance (§2.1.6).
-        unsafe { fmi2FreeInstance(slot.c) };
+        unsafe { (api.free_instance)(slot.c) };
     }
 
     fn set_debug_logging(&mut self, b: &mut Bytes, k: usize) {
+        let api = self.api;
         let names: [&CStr; 7] = [
             c"logEvents",
             c"logStatusWarning",
@@ -644,7 +720,7 @@ impl Harness {
             cats.as_ptr()
         };
         let c = self.slot(k).c;
-        let got = unsafe { fmi2SetDebugLogging(c, b.flag() as i32, n, p) };
+        let got = unsafe { (api.set_debug_logging)(c, b.flag() as i32, n, p) };
         let want = if bad || null_array {
             Expect::Err
         } else {
@@ -654,6 +730,7 @@ impl Harness {
     }
 
     fn setup(&mut self, b: &mut Bytes, k: usize) {
+        let api = self.api;
         let start = pick_time(b);
         let stop = if b.flag() {
             Some(match b.below(5) {
@@ -668,7 +745,7 @@ impl Harness {
         let x = self.slot(k).x;
         let c = self.slot(k).c;
         let got = unsafe {
-            fmi2SetupExperiment(
+            (api.setup_experiment)(
                 c,
                 b.flag() as i32,
                 1e-6,
@@ -678,7 +755,7 @@ impl Harness {
             )
         };
         let valid_times = start.is_finite() && stop.is_none_or(|s| s >= start);
-        let want = if x.s.may_setup() && valid_times {
+        let want = if x.may(Function::SetupExperiment) && valid_times {
             Expect::Ok
         } else {
             Expect::Err
@@ -692,47 +769,48 @@ impl Harness {
     }
 
     fn simple(&mut self, k: usize, fname: &'static str) {
+        let api = self.api;
         let x = self.slot(k).x;
         let c = self.slot(k).c;
         let (got, want) = unsafe {
             match fname {
                 "fmi2EnterInitializationMode" => (
-                    fmi2EnterInitializationMode(c),
-                    if x.s == S::Instantiated {
+                    (api.enter_initialization_mode)(c),
+                    if x.s == State::Instantiated {
                         Expect::Ok
                     } else {
                         Expect::Err
                     },
                 ),
                 "fmi2ExitInitializationMode" => (
-                    fmi2ExitInitializationMode(c),
+                    (api.exit_initialization_mode)(c),
                     match (x.s, x.params_changed) {
-                        (S::Init, false) => Expect::Ok,
-                        (S::Init, true) => Expect::Either,
+                        (State::InitializationMode, false) => Expect::Ok,
+                        (State::InitializationMode, true) => Expect::Either,
                         _ => Expect::Err,
                     },
                 ),
                 "fmi2Terminate" => (
-                    fmi2Terminate(c),
-                    if x.s.may_terminate() {
+                    (api.terminate)(c),
+                    if x.may(Function::Terminate) {
                         Expect::Ok
                     } else {
                         Expect::Err
                     },
                 ),
                 // Reset is allowed in every state this model reaches.
-                _ => (fmi2Reset(c), Expect::Ok),
+                _ => ((api.reset)(c), Expect::Ok),
             }
         };
         if self.check(k, fname, got, want) {
             let x = self.x(k);
             match fname {
                 "fmi2EnterInitializationMode" => {
-                    x.s = S::Init;
+                    x.s = State::InitializationMode;
                     x.t = x.start;
                 }
-                "fmi2ExitInitializationMode" => x.s = S::StepComplete,
-                "fmi2Terminate" => x.s = S::Terminated,
+                "fmi2ExitInitializationMode" => x.s = State::StepComplete,
+                "fmi2Terminate" => x.s = State::Terminated,
                 _ => *x = Expected::fresh(),
             }
         }
@@ -741,18 +819,33 @@ impl Harness {
     /// Arrays of value references with the NULL variants.
     fn vr_array(&self, b: &mut Bytes, ty: VarType) -> (Vec<u32>, bool, bool) {
         let n = b.below(5);
-        let vrs: Vec<u32> = (0..n).map(|_| pick_vr(b, ty)).collect();
+        let vrs: Vec<u32> = (0..n).map(|_| self.f.pick_vr(b, ty)).collect();
         let null_vr = n > 0 && b.rare();
         let null_val = n > 0 && b.rare();
         (vrs, null_vr, null_val)
     }
 
-    fn all_of_type(vrs: &[u32], ty: VarType) -> bool {
+    /// Sets every Real input to a value near its start value (as a
+    /// well-behaved importer would; one input byte each), which must succeed.
+    fn fresh_inputs(&mut self, b: &mut Bytes, k: usize) {
+        let n = self.f.fmu.inputs.iter().filter_map(real_input).count();
+        let u: Vec<f64> = (0..n).map(|_| b.byte() as f64 / 255.0).collect();
+        let (vrs, vals) = self.f.inputs_near_start(&u);
+        if vrs.is_empty() {
+            return;
+        }
+        let c = self.slot(k).c;
+        let got = unsafe { (self.api.set_real)(c, vrs.as_ptr(), vrs.len(), vals.as_ptr()) };
+        self.check(k, "fmi2SetReal", got, Expect::Ok);
+    }
+
+    fn all_of_type(&self, vrs: &[u32], ty: VarType) -> bool {
         vrs.iter()
-            .all(|vr| var(*vr).is_some_and(|v| v.var_type() == ty))
+            .all(|vr| self.f.var(*vr).is_some_and(|v| v.var_type() == ty))
     }
 
     fn get(&mut self, b: &mut Bytes, k: usize, ty: VarType) {
+        let api = self.api;
         /// The output array the call gets: `out`, or NULL when the case asks for it.
         fn out_ptr<T>(out: &mut [T], null: bool) -> *mut T {
             if null {
@@ -771,17 +864,17 @@ impl Harness {
                 VarType::Real => {
                     let mut out = vec![0.0f64; n];
                     let op = out_ptr(&mut out, null_val);
-                    ("fmi2GetReal", fmi2GetReal(c, vp, n, op))
+                    ("fmi2GetReal", (api.get_real)(c, vp, n, op))
                 }
                 VarType::Integer => {
                     let mut out = vec![0i32; n];
                     let op = out_ptr(&mut out, null_val);
-                    ("fmi2GetInteger", fmi2GetInteger(c, vp, n, op))
+                    ("fmi2GetInteger", (api.get_integer)(c, vp, n, op))
                 }
                 VarType::Boolean => {
                     let mut out = vec![7i32; n];
                     let op = out_ptr(&mut out, null_val);
-                    let s = fmi2GetBoolean(c, vp, n, op);
+                    let s = (api.get_boolean)(c, vp, n, op);
                     if s == fmi2OK && !out.iter().all(|v| *v == fmi2True || *v == fmi2False) {
                         self.fail(format!("fmi2GetBoolean wrote non-boolean values {out:?}"));
                     }
@@ -790,15 +883,17 @@ impl Harness {
                 VarType::String => {
                     let mut out = vec![ptr::null(); n];
                     let op = out_ptr(&mut out, null_val);
-                    ("fmi2GetString", fmi2GetString(c, vp, n, op))
+                    ("fmi2GetString", (api.get_string)(c, vp, n, op))
                 }
             }
         };
-        let want = if x.s.may_get() && !null_vr && !null_val && Self::all_of_type(&vrs, ty) {
-            Expect::Ok
-        } else {
-            Expect::Err
-        };
+        let want =
+            if x.may(Function::GetVariables) && !null_vr && !null_val && self.all_of_type(&vrs, ty)
+            {
+                Expect::Ok
+            } else {
+                Expect::Err
+            };
         self.check(k, fname, got, want);
     }
 
@@ -812,33 +907,33 @@ impl Harness {
         ty: VarType,
     ) -> (Expect, bool, bool) {
         let x = self.slot(k).x;
-        if !x.s.may_set() || !Self::all_of_type(vrs, ty) {
+        if !x.may(Function::SetVariables) || !self.all_of_type(vrs, ty) {
             return (Expect::Err, false, false);
         }
         let mut params = false;
         let mut changed = false;
         let mut dt = false;
         for (vr, val) in vrs.iter().zip(values) {
-            let v = var(*vr).expect("checked above");
-            if !settable(v, x.s) {
+            let v = self.f.var(*vr).expect("checked above");
+            if !v.settable(x.s).is_ok() {
                 return (Expect::Err, false, false);
             }
             if let Some(val) = val {
-                if !in_range(v, *val) {
+                if !v.check_range(*val).is_ok() {
                     return (Expect::Err, false, false);
                 }
                 if v.causality == Causality::Parameter {
                     params = true;
-                    let same = val.to_bits() == start_value(v).to_bits();
+                    let same = val.to_bits() == self.f.start_value(v).to_bits();
                     changed |= !same;
-                    dt |= v.name == "observer.dt" && !same;
+                    dt |= self.f.limit.is_some_and(|l| l.parameter == v.name) && !same;
                 }
             } else if v.causality == Causality::Parameter {
                 params = true;
                 changed = true;
             }
         }
-        let want = if x.s == S::StepComplete && params {
+        let want = if x.s == State::StepComplete && params {
             Expect::Either
         } else {
             Expect::Ok
@@ -847,11 +942,12 @@ impl Harness {
     }
 
     fn set_real(&mut self, b: &mut Bytes, k: usize) {
+        let api = self.api;
         let (vrs, null_vr, null_val) = self.vr_array(b, VarType::Real);
-        let vals: Vec<f64> = vrs.iter().map(|vr| pick_real(b, *vr)).collect();
+        let vals: Vec<f64> = vrs.iter().map(|vr| self.f.pick_real(b, *vr)).collect();
         let c = self.slot(k).c;
         let got = unsafe {
-            fmi2SetReal(
+            (api.set_real)(
                 c,
                 if null_vr { ptr::null() } else { vrs.as_ptr() },
                 vrs.len(),
@@ -864,7 +960,7 @@ impl Harness {
             want = Expect::Err;
         }
         let before = self.slot(k).x.s;
-        if self.check(k, "fmi2SetReal", got, want) && before != S::StepComplete {
+        if self.check(k, "fmi2SetReal", got, want) && before != State::StepComplete {
             let x = self.x(k);
             x.params_changed |= changed;
             x.dt_changed |= dt;
@@ -873,6 +969,7 @@ impl Harness {
 
     /// fmi2SetInteger / fmi2SetBoolean / fmi2SetString.
     fn set_other(&mut self, b: &mut Bytes, k: usize) {
+        let api = self.api;
         let c = self.slot(k).c;
         let which = b.below(3);
         let ty = [VarType::Integer, VarType::Boolean, VarType::String][which];
@@ -886,7 +983,7 @@ impl Harness {
                         .map(|_| [0, 1, 2, 3, -1, i32::MAX, i32::MIN][b.below(7)])
                         .collect();
                     let p = if null_val { ptr::null() } else { vals.as_ptr() };
-                    let got = fmi2SetInteger(c, vp, n, p);
+                    let got = (api.set_integer)(c, vp, n, p);
                     (
                         "fmi2SetInteger",
                         got,
@@ -897,14 +994,18 @@ impl Harness {
                     // Any non-zero fmi2Boolean is true.
                     let vals: Vec<i32> = (0..n).map(|_| [0, 1, 2, -1][b.below(4)]).collect();
                     let p = if null_val { ptr::null() } else { vals.as_ptr() };
-                    let got = fmi2SetBoolean(c, vp, n, p);
+                    let got = (api.set_boolean)(c, vp, n, p);
                     let as_num = vals.iter().map(|v| Some((*v != 0) as i32 as f64)).collect();
                     ("fmi2SetBoolean", got, as_num)
                 }
                 _ => {
                     let vals: Vec<*const c_char> = (0..n).map(|_| c"text".as_ptr()).collect();
                     let p = if null_val { ptr::null() } else { vals.as_ptr() };
-                    ("fmi2SetString", fmi2SetString(c, vp, n, p), vec![None; n])
+                    (
+                        "fmi2SetString",
+                        (api.set_string)(c, vp, n, p),
+                        vec![None; n],
+                    )
                 }
             }
         };
@@ -913,7 +1014,7 @@ impl Harness {
             want = Expect::Err;
         }
         let before = self.slot(k).x.s;
-        if self.check(k, fname, got, want) && before != S::StepComplete {
+        if self.check(k, fname, got, want) && before != State::StepComplete {
             let x = self.x(k);
             x.params_changed |= changed;
             x.dt_changed |= dt;
@@ -921,8 +1022,9 @@ impl Harness {
     }
 
     fn do_step(&mut self, b: &mut Bytes, k: usize) {
+        let api = self.api;
         let x = self.slot(k).x;
-        let h = pick_step(b);
+        let h = self.f.pick_step(b);
         let tc = match b.below(8) {
             0 => x.t + 1e-6 * x.t.abs().max(h.abs()).max(1.0),
             1 => x.t - 1e-6 * x.t.abs().max(h.abs()).max(1.0),
@@ -930,20 +1032,14 @@ impl Harness {
             _ => x.t,
         };
         // Fresh inputs now and then, so that the outputs move.
-        if x.s.may_set() && b.flag() {
-            let p = [
-                101_325.0 + 2e4 * (b.byte() as f64 / 255.0),
-                101_325.0 + 3e3 * (b.byte() as f64 / 255.0),
-            ];
-            let c = self.slot(k).c;
-            let got = unsafe { fmi2SetReal(c, [0u32, 1].as_ptr(), 2, p.as_ptr()) };
-            self.check(k, "fmi2SetReal", got, Expect::Ok);
+        if x.may(Function::SetVariables) && b.flag() {
+            self.fresh_inputs(b, k);
         }
         let c = self.slot(k).c;
-        let got = unsafe { fmi2DoStep(c, tc, h, fmi2True) };
+        let got = unsafe { (api.do_step)(c, tc, h, fmi2True) };
         let tol = TIME_TOL * x.t.abs().max(h);
         let mut want = Expect::Ok;
-        if x.s != S::StepComplete || !(h > 0.0 && h.is_finite()) || !((tc - x.t).abs() <= tol) {
+        if x.s != State::StepComplete || !(h > 0.0 && h.is_finite()) || !((tc - x.t).abs() <= tol) {
             want = Expect::Err;
         } else {
             let end = x.t + h;
@@ -955,13 +1051,13 @@ impl Harness {
                     want = Expect::Either;
                 }
             }
-            if want != Expect::Err {
-                let ticks = h / DT;
+            if let Some(limit) = self.f.limit.filter(|_| want != Expect::Err) {
+                let ticks = h / limit.period;
                 if x.dt_changed {
                     want = Expect::Either;
-                } else if ticks > 1.01 * MAX_TICKS {
+                } else if ticks > 1.01 * limit.max_ticks {
                     want = Expect::Err;
-                } else if ticks > 0.99 * MAX_TICKS {
+                } else if ticks > 0.99 * limit.max_ticks {
                     want = Expect::Either;
                 }
             }
@@ -1008,6 +1104,7 @@ impl Harness {
     }
 
     fn get_state(&mut self, b: &mut Bytes, k: usize) {
+        let api = self.api;
         let reuse = if b.flag() {
             self.pick_state(b, k)
         } else {
@@ -1016,7 +1113,8 @@ impl Harness {
         let null_slot = b.rare();
         let mut p = reuse;
         let c = self.slot(k).c;
-        let got = unsafe { fmi2GetFMUstate(c, if null_slot { ptr::null_mut() } else { &mut p }) };
+        let got =
+            unsafe { (api.get_fmu_state)(c, if null_slot { ptr::null_mut() } else { &mut p }) };
         let target = self.live(k, reuse);
         let want = if null_slot || (!reuse.is_null() && target.is_none()) {
             Expect::Err
@@ -1048,9 +1146,10 @@ impl Harness {
     }
 
     fn set_state(&mut self, b: &mut Bytes, k: usize) {
+        let api = self.api;
         let p = self.pick_state(b, k);
         let c = self.slot(k).c;
-        let got = unsafe { fmi2SetFMUstate(c, p) };
+        let got = unsafe { (api.set_fmu_state)(c, p) };
         let target = self.live(k, p);
         let want = if target.is_some() {
             Expect::Ok
@@ -1064,11 +1163,13 @@ impl Harness {
     }
 
     fn free_state(&mut self, b: &mut Bytes, k: usize) {
+        let api = self.api;
         let p0 = self.pick_state(b, k);
         let null_slot = b.rare();
         let mut p = p0;
         let c = self.slot(k).c;
-        let got = unsafe { fmi2FreeFMUstate(c, if null_slot { ptr::null_mut() } else { &mut p }) };
+        let got =
+            unsafe { (api.free_fmu_state)(c, if null_slot { ptr::null_mut() } else { &mut p }) };
         let target = self.live(k, p0);
         // Freeing through a NULL fmi2FMUstate* or a NULL state is a no-op.
         let want = if null_slot || p0.is_null() || target.is_some() {
@@ -1089,12 +1190,17 @@ impl Harness {
     }
 
     fn serialize(&mut self, b: &mut Bytes, k: usize) {
+        let api = self.api;
         let p = self.pick_state(b, k);
         let target = self.live(k, p);
         let c = self.slot(k).c;
         let mut size = 0usize;
         let got = unsafe {
-            fmi2SerializedFMUstateSize(c, p, if b.rare() { ptr::null_mut() } else { &mut size })
+            (api.serialized_fmu_state_size)(
+                c,
+                p,
+                if b.rare() { ptr::null_mut() } else { &mut size },
+            )
         };
         let want = if target.is_some() && size > 0 {
             Expect::Ok
@@ -1117,7 +1223,7 @@ impl Harness {
         } else {
             buf.as_mut_ptr() as *mut fmi2Byte
         };
-        let got = unsafe { fmi2SerializeFMUstate(c, p, bp, len) };
+        let got = unsafe { (api.serialize_fmu_state)(c, p, bp, len) };
         let want = if delta == 0 && !null_buf {
             Expect::Ok
         } else {
@@ -1135,11 +1241,6 @@ impl Harness {
     /// A valid blob, or one damaged in a way the envelope must catch.
     fn damaged(&self, b: &mut Bytes, good: &[u8]) -> (Vec<u8>, bool) {
         let mut v = good.to_vec();
-        let reseal = |v: &mut Vec<u8>| {
-            let body = v.len() - 4;
-            let crc = crc32(&v[..body]);
-            v[body..].copy_from_slice(&crc.to_le_bytes());
-        };
         match b.below(10) {
             0 => {
                 let n = b.below(v.len());
@@ -1149,39 +1250,20 @@ impl Harness {
                 let i = b.below(v.len().min(256));
                 v[i] ^= 1 << b.below(8);
             }
-            2 => {
-                // Another layout version, correctly sealed.
-                v[8] = v[8].wrapping_add(1);
-                reseal(&mut v);
+            2 => v = (0..b.below(64)).map(|_| b.byte()).collect(),
+            3..=6 => {
+                // One of the damages the conformance suite tries, each of
+                // which only one check of the envelope or payload catches.
+                let mut all = crate::blob::damages(good);
+                v = all.swap_remove(b.below(all.len())).bytes;
             }
-            3 => {
-                // Another FMU's GUID, correctly sealed.
-                v[10] ^= 0x5a;
-                reseal(&mut v);
-            }
-            4 => {
-                // One payload byte short, length and CRC consistent.
-                let body = v.len() - 4;
-                v.remove(body - 1);
-                let len = u64::from_le_bytes(v[26..34].try_into().unwrap()) - 1;
-                v[26..34].copy_from_slice(&len.to_le_bytes());
-                reseal(&mut v);
-            }
-            5 => {
-                // One unread payload byte, length and CRC consistent.
-                let body = v.len() - 4;
-                v.insert(body, 0);
-                let len = u64::from_le_bytes(v[26..34].try_into().unwrap()) + 1;
-                v[26..34].copy_from_slice(&len.to_le_bytes());
-                reseal(&mut v);
-            }
-            6 => v = (0..b.below(64)).map(|_| b.byte()).collect(),
             _ => return (v, true),
         }
         (v, false)
     }
 
     fn deserialize(&mut self, b: &mut Bytes, k: usize) {
+        let api = self.api;
         let (bytes, valid, holds) = if self.blobs.is_empty() || b.rare() {
             (vec![0u8; b.below(40)], false, None)
         } else {
@@ -1199,7 +1281,7 @@ impl Harness {
         let mut p = existing;
         let c = self.slot(k).c;
         let got = unsafe {
-            fmi2DeSerializeFMUstate(
+            (api.de_serialize_fmu_state)(
                 c,
                 if null_bytes {
                     ptr::null()
@@ -1233,6 +1315,7 @@ impl Harness {
     }
 
     fn status(&mut self, b: &mut Bytes, k: usize) {
+        let api = self.api;
         let x = self.slot(k).x;
         let c = self.slot(k).c;
         let kind = [
@@ -1247,7 +1330,7 @@ impl Harness {
         // or out of sequence; else delivered, or fmi2Discard if this slave
         // cannot deliver that kind through that getter.
         let want = |delivered: bool, null_out: bool| {
-            if null_out || !x.s.may_status() {
+            if null_out || !x.may(Function::GetStatus) {
                 Expect::Err
             } else if delivered {
                 Expect::Ok
@@ -1259,7 +1342,7 @@ impl Harness {
             0 => {
                 let mut v = 0.0;
                 let got = unsafe {
-                    fmi2GetRealStatus(c, kind, if null_out { ptr::null_mut() } else { &mut v })
+                    (api.get_real_status)(c, kind, if null_out { ptr::null_mut() } else { &mut v })
                 };
                 if self.check(
                     k,
@@ -1274,7 +1357,11 @@ impl Harness {
             1 => {
                 let mut v = 7;
                 let got = unsafe {
-                    fmi2GetBooleanStatus(c, kind, if null_out { ptr::null_mut() } else { &mut v })
+                    (api.get_boolean_status)(
+                        c,
+                        kind,
+                        if null_out { ptr::null_mut() } else { &mut v },
+                    )
                 };
                 if self.check(
                     k,
@@ -1290,17 +1377,17 @@ impl Harness {
             }
             2 => {
                 let mut v = 0;
-                let got = unsafe { fmi2GetStatus(c, kind, &mut v) };
+                let got = unsafe { (api.get_status)(c, kind, &mut v) };
                 self.check(k, "fmi2GetStatus", got, want(false, false));
             }
             3 => {
                 let mut v = 0;
-                let got = unsafe { fmi2GetIntegerStatus(c, kind, &mut v) };
+                let got = unsafe { (api.get_integer_status)(c, kind, &mut v) };
                 self.check(k, "fmi2GetIntegerStatus", got, want(false, false));
             }
             _ => {
                 let mut v = ptr::null();
-                let got = unsafe { fmi2GetStringStatus(c, kind, &mut v) };
+                let got = unsafe { (api.get_string_status)(c, kind, &mut v) };
                 self.check(k, "fmi2GetStringStatus", got, want(false, false));
             }
         }
@@ -1308,18 +1395,22 @@ impl Harness {
 
     /// Capabilities the FMU does not have, and calls on a NULL component.
     fn unsupported(&mut self, b: &mut Bytes, k: usize) {
+        let api = self.api;
         let c = self.slot(k).c;
-        let vr = [10u32];
+        let vr = [self.f.fmu.real_outputs[0]];
+        let input = self.f.fmu.inputs.first().map_or(0, |i| match *i {
+            Input::Real { vr, .. } | Input::Integer { vr, .. } | Input::Boolean { vr, .. } => vr,
+        });
         let order = [1i32];
         let mut val = [0.0f64];
         unsafe {
             match b.below(5) {
                 0 => {
-                    let got = fmi2GetDirectionalDerivative(
+                    let got = (api.get_directional_derivative)(
                         c,
                         vr.as_ptr(),
                         1,
-                        [0u32].as_ptr(),
+                        [input].as_ptr(),
                         1,
                         val.as_ptr(),
                         val.as_mut_ptr(),
@@ -1327,9 +1418,9 @@ impl Harness {
                     self.check(k, "fmi2GetDirectionalDerivative", got, Expect::Err);
                 }
                 1 => {
-                    let got = fmi2SetRealInputDerivatives(
+                    let got = (api.set_real_input_derivatives)(
                         c,
-                        [0u32].as_ptr(),
+                        [input].as_ptr(),
                         1,
                         order.as_ptr(),
                         val.as_ptr(),
@@ -1337,7 +1428,7 @@ impl Harness {
                     self.check(k, "fmi2SetRealInputDerivatives", got, Expect::Err);
                 }
                 2 => {
-                    let got = fmi2GetRealOutputDerivatives(
+                    let got = (api.get_real_output_derivatives)(
                         c,
                         vr.as_ptr(),
                         1,
@@ -1347,13 +1438,13 @@ impl Harness {
                     self.check(k, "fmi2GetRealOutputDerivatives", got, Expect::Err);
                 }
                 3 => {
-                    let got = fmi2CancelStep(c);
+                    let got = (api.cancel_step)(c);
                     self.check(k, "fmi2CancelStep", got, Expect::Err);
                 }
                 _ => {
                     // No instance: an error, and no instance's state changes.
                     self.stats.calls += 1;
-                    let got = fmi2DoStep(ptr::null_mut(), 0.0, 1e-3, fmi2True);
+                    let got = (api.do_step)(ptr::null_mut(), 0.0, self.f.fmu.step, fmi2True);
                     self.trace.push(format!("fmi2DoStep(NULL) -> {got:?}"));
                     if got != fmi2Error {
                         self.fail(format!("fmi2DoStep(NULL component) returned {got:?}"));
@@ -1364,9 +1455,11 @@ impl Harness {
         }
     }
 
-    /// A fixed valid run: set-up, initialization, 60 steps with changing
-    /// inputs; all outputs as bits after each step.
+    /// A fixed valid run: set-up (stop time 200 default steps),
+    /// initialization, 60 steps of one to three default steps with changing
+    /// inputs; all Real and Boolean outputs as bits after each step.
     fn valid_run(&mut self, k: usize) -> Vec<u64> {
+        let api = self.api;
         let c = self.slot(k).c;
         let mut out = Vec::new();
         unsafe {
@@ -1378,60 +1471,69 @@ impl Harness {
             };
             ok(
                 self,
-                fmi2SetupExperiment(c, fmi2False, 0.0, 0.0, fmi2True, 1.0),
+                (api.setup_experiment)(c, fmi2False, 0.0, 0.0, fmi2True, 200.0 * self.f.fmu.step),
                 "fmi2SetupExperiment",
             );
             ok(
                 self,
-                fmi2EnterInitializationMode(c),
+                (api.enter_initialization_mode)(c),
                 "fmi2EnterInitializationMode",
             );
             ok(
                 self,
-                fmi2ExitInitializationMode(c),
+                (api.exit_initialization_mode)(c),
                 "fmi2ExitInitializationMode",
             );
-            let reals: Vec<u32> = vars_of(VarType::Real)
+            let reals: Vec<u32> = self
+                .f
+                .vars_of(VarType::Real)
                 .iter()
                 .filter(|v| v.causality == Causality::Output)
                 .map(|v| v.vr)
                 .collect();
-            let bools: Vec<u32> = vars_of(VarType::Boolean)
+            let bools: Vec<u32> = self
+                .f
+                .vars_of(VarType::Boolean)
                 .iter()
                 .filter(|v| v.causality == Causality::Output)
                 .map(|v| v.vr)
                 .collect();
+            let first_bool = self.f.fmu.inputs.iter().find_map(|i| match *i {
+                Input::Boolean { vr, .. } => Some(vr),
+                _ => None,
+            });
             let mut t = 0.0;
             for j in 0..60 {
-                let x = j as f64;
-                let p = [
-                    101_325.0 + 3e4 * (0.1 * x).sin().abs(),
-                    101_325.0 + 2e3 * (0.07 * x).sin() + 1e3,
+                let u = [
+                    (0.1 * j as f64).sin().abs(),
+                    0.5 + 0.5 * (0.07 * j as f64).sin(),
                 ];
+                let (vrs, vals) = self.f.inputs_near_start(&u);
                 ok(
                     self,
-                    fmi2SetReal(c, [0u32, 1].as_ptr(), 2, p.as_ptr()),
+                    (api.set_real)(c, vrs.as_ptr(), vrs.len(), vals.as_ptr()),
                     "fmi2SetReal",
                 );
-                let v = [(j % 5 != 0) as i32, 0];
-                ok(
-                    self,
-                    fmi2SetBoolean(c, [2u32, 3].as_ptr(), 2, v.as_ptr()),
-                    "fmi2SetBoolean",
-                );
-                let h = 1e-3 * (1 + j % 3) as f64;
-                ok(self, fmi2DoStep(c, t, h, fmi2True), "fmi2DoStep");
+                if let Some(vr) = first_bool {
+                    ok(
+                        self,
+                        (api.set_boolean)(c, &vr, 1, &((j % 5 != 0) as fmi2Boolean)),
+                        "fmi2SetBoolean",
+                    );
+                }
+                let h = self.f.fmu.step * (1 + j % 3) as f64;
+                ok(self, (api.do_step)(c, t, h, fmi2True), "fmi2DoStep");
                 t += h;
                 let mut r = vec![0.0; reals.len()];
                 ok(
                     self,
-                    fmi2GetReal(c, reals.as_ptr(), reals.len(), r.as_mut_ptr()),
+                    (api.get_real)(c, reals.as_ptr(), reals.len(), r.as_mut_ptr()),
                     "fmi2GetReal",
                 );
                 let mut bo = vec![0; bools.len()];
                 ok(
                     self,
-                    fmi2GetBoolean(c, bools.as_ptr(), bools.len(), bo.as_mut_ptr()),
+                    (api.get_boolean)(c, bools.as_ptr(), bools.len(), bo.as_mut_ptr()),
                     "fmi2GetBoolean",
                 );
                 out.extend(r.iter().map(|x| x.to_bits()));
@@ -1444,10 +1546,11 @@ impl Harness {
     /// After fmi2Reset, whatever happened before, a valid run gives the
     /// outputs of a fresh instance.
     fn reset_check(&mut self) {
+        let api = self.api;
         // The fresh instance's run is the same for every input: made once.
-        static REFERENCE: std::sync::OnceLock<Vec<u64>> = std::sync::OnceLock::new();
-        let reference = REFERENCE.get_or_init(|| {
-            let mut fresh = Harness::new();
+        let f = self.f;
+        let reference = f.reference.get_or_init(|| {
+            let mut fresh = Harness::new(f);
             fresh.instantiate(&mut Bytes::new(&[]), 0);
             let r = fresh.valid_run(0);
             fresh.finish();
@@ -1459,7 +1562,7 @@ impl Harness {
             }
             self.trace.push(format!("[{k}] reset check"));
             let c = self.slot(k).c;
-            let got = unsafe { fmi2Reset(c) };
+            let got = unsafe { (api.reset)(c) };
             self.check(k, "fmi2Reset", got, Expect::Ok);
             // Debug logging may have been switched on by the sequence; events
             // then flow, but must not change any output.
@@ -1472,35 +1575,19 @@ impl Harness {
     }
 
     fn finish(&mut self) {
+        let api = self.api;
         for k in 0..SLOTS {
             if let Some(slot) = self.slots[k].take() {
-                unsafe { fmi2FreeInstance(slot.c) };
+                unsafe { (api.free_instance)(slot.c) };
             }
         }
     }
 }
 
-impl Drop for Harness {
+impl<M: Model> Drop for Harness<'_, M> {
     fn drop(&mut self) {
         // Also on a failed check, so that a fuzzer's leak report points at
         // the FMU and not at the harness.
         self.finish();
     }
-}
-
-/// CRC-32 (IEEE, reflected, as the envelope uses), computed here bit by bit
-/// so that resealing a modified blob does not rely on the FMU's code.
-fn crc32(data: &[u8]) -> u32 {
-    let mut crc = !0u32;
-    for &byte in data {
-        crc ^= byte as u32;
-        for _ in 0..8 {
-            crc = if crc & 1 != 0 {
-                (crc >> 1) ^ 0xEDB8_8320
-            } else {
-                crc >> 1
-            };
-        }
-    }
-    !crc
 }
