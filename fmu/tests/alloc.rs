@@ -7,85 +7,23 @@
 //! whose dlopened shared object has its own allocator).
 #![allow(non_upper_case_globals)]
 
+use conformance::alloc::allocations;
 use conformance::fmi2::{Api, Harness};
 use fmi2::types::*;
 use mechanoreception::*;
-use std::alloc::{GlobalAlloc, Layout, System};
-use std::cell::Cell;
 
 use fmi2Status::*;
 
-#[path = "support/vrs.rs"]
-mod vrs;
-use vrs::*;
+mod support;
+use support::vrs::*;
+use support::{grasp, Sample};
 
-/// Counts the allocations of the current thread, so that the test harness's
-/// other threads cannot disturb a count.
-struct Counting;
-
-thread_local! {
-    static ALLOCATIONS: Cell<u64> = const { Cell::new(0) };
-}
-
-fn count_one() {
-    // `try_with`: the allocator also runs while thread-locals are torn down.
-    let _ = ALLOCATIONS.try_with(|n| n.set(n.get() + 1));
-}
-
-unsafe impl GlobalAlloc for Counting {
-    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        count_one();
-        System.alloc(layout)
-    }
-    unsafe fn alloc_zeroed(&self, layout: Layout) -> *mut u8 {
-        count_one();
-        System.alloc_zeroed(layout)
-    }
-    unsafe fn realloc(&self, p: *mut u8, layout: Layout, size: usize) -> *mut u8 {
-        count_one();
-        System.realloc(p, layout, size)
-    }
-    unsafe fn dealloc(&self, p: *mut u8, layout: Layout) {
-        System.dealloc(p, layout)
-    }
-}
-
+/// Every allocation of this test binary, the FMU's included, counted per thread.
 #[global_allocator]
-static ALLOCATOR: Counting = Counting;
-
-/// `f`'s result and the allocations it made on this thread.
-fn allocations<R>(f: impl FnOnce() -> R) -> (R, u64) {
-    let before = ALLOCATIONS.with(Cell::get);
-    let r = f();
-    (r, ALLOCATIONS.with(Cell::get) - before)
-}
+static ALLOCATOR: conformance::alloc::Counting = conformance::alloc::Counting;
 
 /// Where `contact` is in [`BOOL_OUTPUTS`].
 const CONTACT_AT: usize = 0;
-
-/// One sample of the recording: P1, P2 in Pa (absolute), the two valves.
-struct Sample {
-    p: [f64; 2],
-    valves: [fmi2Boolean; 2],
-}
-
-/// `capi/examples/data/grasp.csv`: 1 kHz, columns
-/// t_s, p1_Pa, p2_Pa, valve_inflate, valve_exhaust, y_true_m, F_e_true_N.
-fn grasp() -> Vec<Sample> {
-    let text = include_str!("../../capi/examples/data/grasp.csv");
-    text.lines()
-        .skip(1)
-        .map(|line| {
-            let f: Vec<&str> = line.split(',').collect();
-            let num = |i: usize| -> f64 { f[i].parse().unwrap_or_else(|e| panic!("{line}: {e}")) };
-            let flag = |i: usize| if f[i] == "1" { fmi2True } else { fmi2False };
-            Sample {
-                p: [num(1), num(2)],
-                valves: [flag(3), flag(4)],
-            }
-        })
-        .collect()
-}
 
 static API: Api = conformance::fmi2_api!();
 
@@ -106,6 +44,7 @@ struct Period {
 fn period(c: fmi2Component, s: &Sample, t: f64) -> Period {
     let mut reals = [f64::NAN; 6];
     let mut bools = [-1; 5];
+    let valves = s.valves.map(fmi2Boolean::from);
     let statuses = unsafe {
         [
             fmi2SetReal(c, [P1, P2].as_ptr(), 2, s.p.as_ptr()),
@@ -113,7 +52,7 @@ fn period(c: fmi2Component, s: &Sample, t: f64) -> Period {
                 c,
                 [VALVE_INFLATE, VALVE_EXHAUST].as_ptr(),
                 2,
-                s.valves.as_ptr(),
+                valves.as_ptr(),
             ),
             fmi2DoStep(c, t, 1e-3, fmi2True),
             fmi2GetReal(c, REAL_OUTPUTS.as_ptr(), 6, reals.as_mut_ptr()),
@@ -155,7 +94,10 @@ fn a_communication_step_allocates_nothing() {
     // Instantiated without resources, the FMU warns once that it runs on
     // built-in constants; that is instantiate's, not the steps'.
     let at_instantiate = rec.take();
-    assert!(at_instantiate.len() == 1 && at_instantiate[0].text.contains("uncalibrated"), "{at_instantiate:?}");
+    assert!(
+        at_instantiate.len() == 1 && at_instantiate[0].text.contains("uncalibrated"),
+        "{at_instantiate:?}"
+    );
     let mut contact_steps = 0;
     let mut releases = 0;
     let mut was_in_contact = false;

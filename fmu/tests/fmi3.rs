@@ -7,71 +7,17 @@
 //!   from its serialized state in the middle of the grasp.
 #![allow(non_upper_case_globals)]
 
+use conformance::alloc::allocations;
 use fmi3::types::*;
 use mechanoreception::*;
-use std::alloc::{GlobalAlloc, Layout, System};
-use std::cell::Cell;
 
-#[path = "support/vrs.rs"]
-mod vrs;
-use vrs::*;
+mod support;
+use support::vrs::*;
+use support::{grasp, Sample};
 
-struct Counting;
-
-thread_local! {
-    static ALLOCATIONS: Cell<u64> = const { Cell::new(0) };
-}
-
-fn count_one() {
-    let _ = ALLOCATIONS.try_with(|n| n.set(n.get() + 1));
-}
-
-unsafe impl GlobalAlloc for Counting {
-    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        count_one();
-        System.alloc(layout)
-    }
-    unsafe fn alloc_zeroed(&self, layout: Layout) -> *mut u8 {
-        count_one();
-        System.alloc_zeroed(layout)
-    }
-    unsafe fn realloc(&self, p: *mut u8, layout: Layout, size: usize) -> *mut u8 {
-        count_one();
-        System.realloc(p, layout, size)
-    }
-    unsafe fn dealloc(&self, p: *mut u8, layout: Layout) {
-        System.dealloc(p, layout)
-    }
-}
-
+/// Every allocation of this test binary, the FMU's included, counted per thread.
 #[global_allocator]
-static ALLOCATOR: Counting = Counting;
-
-fn allocations<R>(f: impl FnOnce() -> R) -> (R, u64) {
-    let before = ALLOCATIONS.with(Cell::get);
-    let r = f();
-    (r, ALLOCATIONS.with(Cell::get) - before)
-}
-
-/// One sample of `capi/examples/data/grasp.csv`: P1, P2 (Pa, absolute), the valves.
-struct Sample {
-    p: [f64; 2],
-    valves: [bool; 2],
-}
-
-fn grasp() -> Vec<Sample> {
-    include_str!("../../capi/examples/data/grasp.csv")
-        .lines()
-        .skip(1)
-        .map(|line| {
-            let f: Vec<&str> = line.split(',').collect();
-            Sample {
-                p: [f[1].parse().unwrap(), f[2].parse().unwrap()],
-                valves: [f[3] == "1", f[4] == "1"],
-            }
-        })
-        .collect()
-}
+static ALLOCATOR: conformance::alloc::Counting = conformance::alloc::Counting;
 
 static API3: conformance::fmi3::Api = conformance::fmi3_api!();
 static API2: conformance::fmi2::Api = conformance::fmi2_api!();

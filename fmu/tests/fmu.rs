@@ -3,17 +3,16 @@
 //! against closed-form expectations (Eq. 22, A7).
 #![allow(non_upper_case_globals)]
 
+use conformance::fmi2::{Api, Harness};
 use estimator::{Estimator, Input, Output, Params};
 use fmi2::instance::Instance;
-use conformance::fmi2::{Api, Harness};
 use fmi2::types::*;
 use mechanoreception::variables::VARIABLES;
 use mechanoreception::*;
 use std::ptr;
 
-#[path = "support/vrs.rs"]
-mod vrs;
-use vrs::*;
+mod support;
+use support::vrs::*;
 
 const P_ATM: f64 = 101_325.0;
 

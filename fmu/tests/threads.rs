@@ -135,16 +135,11 @@ fn serialized(h: &Handle) -> Vec<u8> {
 fn threads_give_the_sequential_results_bit_for_bit() {
     // Instantiation, stepping, state serialisation (half-way) and freeing all
     // happen concurrently.
-    let sequential = conformance::assert_threads_match_sequential(
-        INSTANCES,
-        THREADS,
-        STEPS,
-        make,
-        |h, k, j| {
+    let sequential =
+        conformance::assert_threads_match_sequential(INSTANCES, THREADS, STEPS, make, |h, k, j| {
             let out = step(h, k, j, j as f64 * 1e-3);
             (out, (j == STEPS / 2).then(|| serialized(h)))
-        },
-    );
+        });
     // The instances must differ, or equality would prove nothing.
     assert_ne!(sequential[0], sequential[1]);
 }
