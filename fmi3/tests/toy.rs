@@ -1,8 +1,8 @@
 //! Drives a toy model through the exported FMI 3.0 functions, as an
 //! importer would: the state machine (every function in every state,
-//! generated from the table in `fmi3::state`), instantiation refusals,
-//! value-reference and array errors, set rules, stepping, FMU states and bad
-//! blobs, logging, panics. The toy also exports its FMI 2.0 face in the same
+//! generated from the table in `fmi3::state` by the `conformance` suite),
+//! instantiation refusals, value-reference and array errors, set rules,
+//! stepping, FMU states and bad blobs, logging, panics. The toy also exports its FMI 2.0 face in the same
 //! binary, as the real FMUs do, so the two versions are compared on it.
 #![allow(non_upper_case_globals)]
 
@@ -13,7 +13,7 @@ use fmi2::{
     DefaultExperiment, Fmi2Error, Fmi2Result, InstantiateContext, Log, Model, ModelInfo,
     Variability, Variable,
 };
-use fmi3::state::{is_allowed, Function, State};
+use fmi3::state::State;
 use fmi3::types::*;
 use fmi3Status::*;
 use serde::{Deserialize, Serialize};
@@ -245,108 +245,6 @@ fn version_and_time_variable() {
     assert!(f.boolean(POSITIVE));
 }
 
-/// Drives a fresh instance into `s` (one of [`State::REACHABLE`]).
-fn in_state(s: State) -> Harness {
-    let f = new();
-    match s {
-        State::Instantiated => {}
-        State::InitializationMode => {
-            f.ok(unsafe { fmi3EnterInitializationMode(f.c, 0, 0.0, 0.0, 0, 0.0) })
-        }
-        State::StepMode => f.init(),
-        State::StepDiscarded => {
-            f.init();
-            assert_eq!(unsafe { fmi3SetInt32(f.c, &MODE, 1, &3, 1) }, fmi3OK);
-            assert_eq!(f.step(0.0, 1e-3), fmi3Discard);
-        }
-        State::Terminated => {
-            f.init();
-            f.ok(unsafe { fmi3Terminate(f.c) });
-        }
-        State::Error => f.err(f.step(0.0, 1e-3), &["illegal call sequence"]),
-        State::Fatal => {
-            f.init();
-            f.ok(f.set_bool(PANIC, true));
-            assert_eq!(f.step(0.0, 1e-3), fmi3Fatal);
-        }
-        other => panic!("{other:?} is never entered"),
-    }
-    f.rec.take();
-    f
-}
-
-/// Calls `fn_` with valid arguments, as an importer in a legal sequence would.
-unsafe fn call(f: &Harness, fn_: Function) -> fmi3Status {
-    let c = f.c;
-    let (mut x, mut b, mut n) = (0.0f64, 0u8, 0usize);
-    let mut st: fmi3FMUState = ptr::null_mut();
-    match fn_ {
-        Function::SetDebugLogging => fmi3SetDebugLogging(c, fmi3True, 0, ptr::null()),
-        Function::EnterInitializationMode => fmi3EnterInitializationMode(c, 0, 0.0, 0.0, 0, 0.0),
-        Function::ExitInitializationMode => fmi3ExitInitializationMode(c),
-        Function::EnterEventMode => fmi3EnterEventMode(c),
-        Function::Terminate => fmi3Terminate(c),
-        Function::Reset => fmi3Reset(c),
-        Function::GetVariables => fmi3GetFloat64(c, &X, 1, &mut x, 1),
-        Function::SetVariables => fmi3SetFloat64(c, &U, 1, &1.0, 1),
-        Function::GetClock => fmi3GetClock(c, ptr::null(), 0, &mut b),
-        Function::SetClock => fmi3SetClock(c, ptr::null(), 0, &b),
-        Function::GetVariableDependencies => fmi3GetNumberOfVariableDependencies(c, X, &mut n),
-        Function::GetFMUState => {
-            let s = fmi3GetFMUState(c, &mut st);
-            if s == fmi3OK {
-                assert_eq!(fmi3FreeFMUState(c, &mut st), fmi3OK);
-            }
-            s
-        }
-        Function::SetFMUState
-        | Function::FreeFMUState
-        | Function::SerializedFMUStateSize
-        | Function::SerializeFMUState => {
-            // These need a state of this very instance: take one where the
-            // table allows it, else pass NULL (the state check comes first).
-            if is_allowed(Function::GetFMUState, state_of(f)) {
-                assert_eq!(fmi3GetFMUState(c, &mut st), fmi3OK);
-            }
-            match fn_ {
-                Function::SetFMUState => fmi3SetFMUState(c, st),
-                Function::FreeFMUState => fmi3FreeFMUState(c, &mut st),
-                Function::SerializedFMUStateSize => fmi3SerializedFMUStateSize(c, st, &mut n),
-                _ => {
-                    let mut buf = vec![0u8; 4096];
-                    if !st.is_null() {
-                        assert_eq!(fmi3SerializedFMUStateSize(c, st, &mut n), fmi3OK);
-                        buf.truncate(n);
-                    }
-                    fmi3SerializeFMUState(c, st, buf.as_mut_ptr(), buf.len())
-                }
-            }
-        }
-        Function::DeserializeFMUState => {
-            let blob = twin_blob();
-            fmi3DeserializeFMUState(c, blob.as_ptr(), blob.len(), &mut st)
-        }
-        Function::GetDirectionalDerivative => {
-            fmi3GetDirectionalDerivative(c, &X, 1, &U, 1, &1.0, 1, &mut x, 1)
-        }
-        Function::GetAdjointDerivative => {
-            fmi3GetAdjointDerivative(c, &X, 1, &U, 1, &1.0, 1, &mut x, 1)
-        }
-        Function::EnterConfigurationMode => fmi3EnterConfigurationMode(c),
-        Function::ExitConfigurationMode => fmi3ExitConfigurationMode(c),
-        Function::GetIntervalShift => fmi3GetShiftDecimal(c, ptr::null(), 0, &mut x),
-        Function::SetIntervalShift => fmi3SetShiftDecimal(c, ptr::null(), 0, &x),
-        Function::EvaluateDiscreteStates => fmi3EvaluateDiscreteStates(c),
-        Function::UpdateDiscreteStates => {
-            let (mut a, mut b2, mut c2, mut d, mut e) = (0u8, 0u8, 0u8, 0u8, 0u8);
-            fmi3UpdateDiscreteStates(c, &mut a, &mut b2, &mut c2, &mut d, &mut e, &mut x)
-        }
-        Function::EnterStepMode => fmi3EnterStepMode(c),
-        Function::GetOutputDerivatives => fmi3GetOutputDerivatives(c, &X, 1, &1, &mut x, 1),
-        Function::DoStep => f.step(0.0, 1e-3),
-    }
-}
-
 /// The state of a harness's instance, read through the safe layer.
 fn state_of(f: &Harness) -> State {
     unsafe { fmi3::Instance::<Toy>::from_raw(f.c) }
@@ -354,58 +252,10 @@ fn state_of(f: &Harness) -> State {
         .state()
 }
 
-/// A serialized state of a twin instance in Step Mode.
-fn twin_blob() -> Vec<u8> {
-    let t = ready();
-    unsafe {
-        let mut st = ptr::null_mut();
-        assert_eq!(fmi3GetFMUState(t.c, &mut st), fmi3OK);
-        let mut n = 0;
-        assert_eq!(fmi3SerializedFMUStateSize(t.c, st, &mut n), fmi3OK);
-        let mut blob = vec![0u8; n];
-        assert_eq!(fmi3SerializeFMUState(t.c, st, blob.as_mut_ptr(), n), fmi3OK);
-        blob
-    }
-}
-
-/// Every function in every state this FMU can be in, against the table:
-/// a function the table forbids returns `fmi3Error` with "illegal call
-/// sequence (state …)"; one it allows never says that (it may still refuse
-/// for another reason, which it then names).
-#[test]
-fn every_function_in_every_state_follows_the_table() {
-    let mut checked = 0;
-    for &s in State::REACHABLE {
-        for &fn_ in Function::ALL {
-            let f = in_state(s);
-            assert_eq!(state_of(&f), s);
-            let status = unsafe { call(&f, fn_) };
-            let texts = f.rec.texts();
-            let illegal = format!("illegal call sequence (state {})", s.name());
-            if is_allowed(fn_, s) {
-                assert!(
-                    !texts.iter().any(|t| t.contains("illegal call sequence")),
-                    "{fn_:?} is allowed in {s:?} but was refused: {texts:?}"
-                );
-            } else {
-                assert_eq!(status, fmi3Error, "{fn_:?} in {s:?}: {texts:?}");
-                assert!(
-                    texts.iter().any(|t| t.contains(&illegal)),
-                    "{fn_:?} in {s:?}: {texts:?}"
-                );
-                if s != State::Fatal {
-                    assert_eq!(
-                        state_of(&f),
-                        State::Error,
-                        "an illegal call leaves the instance in Error"
-                    );
-                }
-            }
-            checked += 1;
-        }
-    }
-    assert_eq!(checked, 7 * 28);
-}
+// Every function in every state against the table: the generic suite
+// (`conformance_fmi3::every_function_in_every_state_follows_the_table`
+// above), which also checks that allowed calls succeed and make their
+// transition.
 
 /// The transitions of the state machine that the allowed calls make.
 #[test]
