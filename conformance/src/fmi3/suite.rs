@@ -326,9 +326,14 @@ pub unsafe fn call(fmu: &Fmu, h: &Harness, f: Function, in_state: Option<State>)
         Function::EnterStepMode => (api.enter_step_mode)(c),
         Function::GetOutputDerivatives => (api.get_output_derivatives)(c, &out, 1, &1, &mut x, 1),
         Function::DoStep => {
+            // From the FMU's current time where it can tell (a legal getter).
+            let mut t = 0.0;
+            if in_state.is_some_and(|s| is_allowed(Function::GetVariables, s)) {
+                h.ok((api.get_float64)(c, &fmu.time, 1, &mut t, 1));
+            }
             let (mut ev, mut term, mut early, mut last) = (0u8, 0u8, 0u8, 0.0);
             (api.do_step)(
-                c, 0.0, fmu.step, fmi3True, &mut ev, &mut term, &mut early, &mut last,
+                c, t, fmu.step, fmi3True, &mut ev, &mut term, &mut early, &mut last,
             )
         }
     }
@@ -363,6 +368,16 @@ pub fn state_via_abi(fmu: &Fmu, h: &Harness) -> State {
     assert_eq!(found.len(), 1, "no state in {texts:?}");
     h.rec.take();
     found[0]
+}
+
+/// Where a refused call leaves an instance in `s`: Error (an `fmi3Error`
+/// moves the instance there), except from Fatal, which nothing leaves.
+fn refused_state(s: State) -> State {
+    if s == State::Fatal {
+        State::Fatal
+    } else {
+        State::Error
+    }
 }
 
 /// Where a successful `f` in `s` leads (FMI 3.0 §4.3, without Event Mode).
@@ -422,6 +437,11 @@ pub fn every_function_in_every_state_follows_the_table(fmu: &Fmu) -> usize {
                     !texts.iter().any(|t| t.contains("illegal call sequence")),
                     "{what} is allowed by the table but was refused as illegal: {texts:?}"
                 );
+                assert_eq!(
+                    state_via_abi(fmu, &h),
+                    refused_state(s),
+                    "{what}: after the refusal"
+                );
             } else {
                 assert_eq!(status, fmi3OK, "{what}: {texts:?}");
                 assert!(errors.is_empty(), "{what} succeeded but logged {errors:?}");
@@ -431,6 +451,101 @@ pub fn every_function_in_every_state_follows_the_table(fmu: &Fmu) -> usize {
         }
     }
     checked
+}
+
+/// Random walks over the table: `walks` instances of `calls` calls each:
+/// half the time the call that moves the life cycle on (initialization in
+/// and out, a step) where it is legal, else three in four among the
+/// functions the current state allows, the rest among all. Every status is
+/// checked against the table, the capabilities and the diagram, and the
+/// state the FMU reports through the C interface against the walk's at the
+/// end of each walk. Returns the number of calls made.
+pub fn random_walks_follow_the_table(fmu: &Fmu, walks: usize, calls: usize) -> usize {
+    let mut next = crate::fmi2::suite::xorshift(0x2545_f491_4f6c_dd1d);
+    let (mut made, mut visited, mut steps) = (0, 0u16, 0);
+    for w in 0..walks {
+        let h = fmu.new("walk");
+        let mut s = State::Instantiated;
+        let mut trace = Vec::new();
+        for _ in 0..calls {
+            let legal: Vec<Function> = Function::ALL
+                .iter()
+                .copied()
+                .filter(|&f| is_allowed(f, s) && !fmu.lacks(f))
+                .collect();
+            let forward = [
+                Function::EnterInitializationMode,
+                Function::ExitInitializationMode,
+                Function::DoStep,
+            ]
+            .into_iter()
+            .find(|f| legal.contains(f));
+            let f = if let Some(f) = forward.filter(|_| next() % 2 == 0) {
+                f
+            } else if next() % 4 != 0 && !legal.is_empty() {
+                legal[next() % legal.len()]
+            } else {
+                Function::ALL[next() % Function::ALL.len()]
+            };
+            trace.push(format!("{} in {s:?}", name(f)));
+            // The last calls, for the messages.
+            let tail = &trace[trace.len().saturating_sub(20)..];
+            let status = unsafe { call(fmu, &h, f, Some(s)) };
+            let msgs = h.rec.take();
+            let errors: Vec<_> = msgs.iter().filter(|m| m.status == fmi3Error).collect();
+            if legal.contains(&f) {
+                assert_eq!(status, fmi3OK, "{} walk {w}: {tail:?}: {msgs:?}", fmu.model);
+                assert!(
+                    errors.is_empty(),
+                    "{} walk {w}: {tail:?}: {errors:?}",
+                    fmu.model
+                );
+                steps += (f == Function::DoStep) as usize;
+                s = after(f, s);
+            } else {
+                assert_eq!(
+                    status, fmi3Error,
+                    "{} walk {w}: {tail:?}: {msgs:?}",
+                    fmu.model
+                );
+                assert!(
+                    errors.iter().any(|m| m.text.starts_with(name(f))),
+                    "{} walk {w}: {tail:?}: {msgs:?}",
+                    fmu.model
+                );
+                s = refused_state(s);
+            }
+            made += 1;
+            visited |= s.bit();
+        }
+        let tail = &trace[trace.len().saturating_sub(20)..];
+        assert_eq!(
+            state_via_abi(fmu, &h),
+            s,
+            "{} walk {w}: {tail:?}",
+            fmu.model
+        );
+    }
+    // The walks must get everywhere valid calls lead, or they prove little.
+    for s in [
+        State::Instantiated,
+        State::InitializationMode,
+        State::StepMode,
+        State::Terminated,
+        State::Error,
+    ] {
+        assert!(
+            visited & s.bit() != 0,
+            "{}: no walk reached {s:?}",
+            fmu.model
+        );
+    }
+    assert!(
+        steps >= walks,
+        "{}: only {steps} steps in {walks} walks",
+        fmu.model
+    );
+    made
 }
 
 /// Every function refuses a NULL instance; `fmi3FreeInstance(NULL)` is harmless.
@@ -706,6 +821,11 @@ macro_rules! fmi3_conformance {
                     - fmu.fatal.is_none() as usize;
                 let n = $crate::fmi3::suite::every_function_in_every_state_follows_the_table(&fmu);
                 assert_eq!(n, states * $crate::fmi3::suite::Function::ALL.len());
+            }
+            #[test]
+            fn random_walks_follow_the_table() {
+                let n = $crate::fmi3::suite::random_walks_follow_the_table(&fmu(), 40, 150);
+                assert_eq!(n, 40 * 150);
             }
             #[test]
             fn every_function_refuses_a_null_instance() {
