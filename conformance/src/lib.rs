@@ -10,6 +10,10 @@
 //!   from the state tables of the layers (`fmi2::state`, `fmi3::state`:
 //!   one mask of allowed states per function) and run for an FMU by one line,
 //!   [`fmi2_conformance!`] or [`fmi3_conformance!`];
+//! - [`machine`]: the state-machine checks both suites share, written once
+//!   over the [`machine::Standard`] trait;
+//! - [`fmi2::random`]: random call sequences with hostile arguments, for
+//!   the property test and the fuzz target;
 //! - [`blob`]: the damaged FMU-state blobs both suites feed the FMUs;
 //! - [`alloc`]: a counting global allocator for the no-allocation tests;
 //! - [`assert_generated_file_is_current`] and
@@ -19,6 +23,7 @@ pub mod alloc;
 pub mod blob;
 pub mod fmi2;
 pub mod fmi3;
+pub mod machine;
 
 use std::path::Path;
 

@@ -7,8 +7,8 @@
 //! can be driven into:
 //! - a call the table forbids returns `fmi2Error`, logs an error naming the
 //!   function and the state ("illegal call sequence (state …)"), and leaves
-//!   the instance in Error (FMI 2.0.4 §4.2.4: "fmi2Error … the slave is in
-//!   state Error"), from which `fmi2Reset` leads to a working instance again;
+//!   the instance in Error (FMI 2.0.4 §4.2.4: an `fmi2Error` return moves the
+//!   slave to Error), from which `fmi2Reset` leads to a working instance again;
 //! - a call the table allows, with valid arguments, returns `fmi2OK` without
 //!   an error message and makes the transition of the standard's state
 //!   diagram, unless the model description declares its capability absent:
@@ -16,20 +16,23 @@
 //!   illegal sequence;
 //! - the state is read back through the C interface only (the message of a
 //!   call that no reachable state allows names the state), so the suite
-//!   sees what an importer sees.
+//!   sees what an importer sees;
+//! - seeded random walks over the table keep to it call after call.
 //!
+//! These checks read the same for both standards and live in
+//! [`crate::machine`], over this module's [`Standard`] implementation.
 //! Besides the table: every function refuses a NULL instance; NULL argument
 //! pointers are refused with a message and change no value; damaged
 //! FMU-state blobs ([`crate::blob`]) and stale or foreign state pointers are
 //! refused with a message naming the defect; and FMU states, in memory and
 //! serialized into another instance, continue bit for bit.
 use super::{Api, Harness};
+use crate::machine::{Logged, Outcome, Standard};
 use ::fmi2::state::{allowed, is_allowed};
 pub use ::fmi2::state::{Function, State};
 use ::fmi2::types::*;
 use ::fmi2::variables::{Causality, Value};
 use ::fmi2::Model;
-use libc::c_int;
 use std::ptr;
 
 use fmi2Status::*;
@@ -46,7 +49,18 @@ pub const REACHABLE: &[State] = &[
     State::Error,
     State::Fatal,
 ];
-const NEVER_ENTERED: &[State] = &[State::StepInProgress, State::StepCanceled];
+/// Every state of the table, to read a state's name from a message.
+const ALL_STATES: &[State] = &[
+    State::Instantiated,
+    State::InitializationMode,
+    State::StepComplete,
+    State::StepInProgress,
+    State::StepFailed,
+    State::StepCanceled,
+    State::Terminated,
+    State::Error,
+    State::Fatal,
+];
 
 /// An input the suite may set: its value reference and start value.
 #[derive(Clone, Copy, Debug)]
@@ -414,245 +428,100 @@ fn input_vr(i: &Input) -> u32 {
     }
 }
 
-/// The table entry that no state this layer enters allows: calling it
-/// makes the instance name its state in the refusal.
-fn probe() -> Function {
-    let entered = REACHABLE.iter().fold(0, |m, s| m | s.bit());
-    *Function::ALL
-        .iter()
-        .find(|&&f| allowed(f) & entered == 0)
-        .expect("a function that no entered state allows")
-}
+/// The state machine of FMI 2.0 for the checks of [`crate::machine`].
+impl Standard for Fmu {
+    type State = State;
+    type Function = Function;
+    type Harness = Harness;
 
-/// The state of `h`'s instance as the FMU reports it through the C
-/// interface. The probe call is illegal, so the instance is in Error
-/// afterwards (unless it was Fatal).
-pub fn state_via_abi(fmu: &Fmu, h: &Harness) -> State {
-    h.rec.take();
-    let p = probe();
-    let status = unsafe { call(fmu, h, p, None) };
-    assert_eq!(status, fmi2Error, "{} is allowed nowhere", name(p));
-    let texts = h.rec.texts();
-    let all = REACHABLE.iter().chain(NEVER_ENTERED);
-    let found: Vec<State> = all
-        .filter(|s| {
-            texts
-                .iter()
-                .any(|t| t.contains(&format!("illegal call sequence (state {})", s.name())))
-        })
-        .copied()
-        .collect();
-    assert_eq!(found.len(), 1, "no state in {texts:?}");
-    h.rec.take();
-    found[0]
-}
-
-/// The state the standard's diagram (FMI 2.0.4 §4.2.4) leads to when `f`
-/// succeeds in `s`.
-fn after(f: Function, s: State) -> State {
-    match f {
-        Function::EnterInitializationMode => State::InitializationMode,
-        Function::ExitInitializationMode | Function::DoStep => State::StepComplete,
-        Function::Terminate => State::Terminated,
-        Function::Reset => State::Instantiated,
-        _ => s,
-    }
-}
-
-/// Where a refused call leaves an instance in `s`: Error (an `fmi2Error`
-/// moves the instance there), except from Fatal, which nothing leaves.
-fn refused_state(s: State) -> State {
-    if s == State::Fatal {
-        State::Fatal
-    } else {
-        State::Error
-    }
-}
-
-/// After `fmi2Reset`, the instance initialises and steps again.
-fn recovers(fmu: &Fmu, h: &Harness) {
-    h.ok(unsafe { (fmu.api.reset)(h.c) });
-    h.init();
-    h.ok(h.step(0.0, fmu.step));
-}
-
-/// Every function of the table in every state this FMU can be driven into.
-/// Returns the number of (state, function) pairs checked.
-pub fn every_function_in_every_state_follows_the_table(fmu: &Fmu) -> usize {
-    let mut checked = 0;
-    for &s in REACHABLE {
-        for &f in Function::ALL {
-            let Some(h) = fmu.in_state(s) else { continue };
-            let status = unsafe { call(fmu, &h, f, Some(s)) };
-            let msgs = h.rec.take();
-            let texts: Vec<&str> = msgs.iter().map(|m| m.text.as_str()).collect();
-            let what = format!("{} {} in {s:?}", fmu.model, name(f));
-            let errors: Vec<_> = msgs
-                .iter()
-                .filter(|m| m.status == fmi2Error as c_int && m.category == "logStatusError")
-                .collect();
-            if !is_allowed(f, s) {
-                assert_eq!(status, fmi2Error, "{what}: {texts:?}");
-                let illegal = format!("illegal call sequence (state {})", s.name());
-                assert!(
-                    errors
-                        .iter()
-                        .any(|m| m.text.starts_with(name(f)) && m.text.contains(&illegal)),
-                    "{what}: no error naming the call and the state: {texts:?}"
-                );
-                if s == State::Fatal {
-                    assert_eq!(state_via_abi(fmu, &h), State::Fatal, "{what}");
-                } else {
-                    assert_eq!(state_via_abi(fmu, &h), State::Error, "{what}");
-                    recovers(fmu, &h);
-                }
-            } else if fmu.lacks(f) {
-                assert_eq!(status, fmi2Error, "{what}: declared absent, yet {texts:?}");
-                assert!(
-                    errors.iter().any(|m| m.text.starts_with(name(f))),
-                    "{what}: no error naming the call: {texts:?}"
-                );
-                assert!(
-                    !texts.iter().any(|t| t.contains("illegal call sequence")),
-                    "{what} is allowed by the table but was refused as illegal: {texts:?}"
-                );
-                assert_eq!(
-                    state_via_abi(fmu, &h),
-                    refused_state(s),
-                    "{what}: after the refusal"
-                );
-            } else {
-                assert_eq!(status, fmi2OK, "{what}: {texts:?}");
-                assert!(errors.is_empty(), "{what} succeeded but logged {errors:?}");
-                assert_eq!(state_via_abi(fmu, &h), after(f, s), "{what}: transition");
-            }
-            checked += 1;
-        }
-    }
-    checked
-}
-
-/// A fixed xorshift generator, so that a failing walk replays.
-pub(crate) fn xorshift(seed: u64) -> impl FnMut() -> usize {
-    let mut x = seed | 1;
-    move || {
-        x ^= x << 13;
-        x ^= x >> 7;
-        x ^= x << 17;
-        x as usize
-    }
-}
-
-/// Random walks over the table: `walks` instances of `calls` calls each:
-/// half the time the call that moves the life cycle on (initialization in
-/// and out, a step) where it is legal, else three in four among the
-/// functions the current state allows, the rest among all. Every status is
-/// checked against the table, the capabilities and the diagram, and the
-/// state the FMU reports through the C interface against the walk's at the
-/// end of each walk. Returns the number of calls made.
-pub fn random_walks_follow_the_table(fmu: &Fmu, walks: usize, calls: usize) -> usize {
-    let mut next = xorshift(0x2545_f491_4f6c_dd1d);
-    let (mut made, mut visited, mut steps) = (0, 0u16, 0);
-    for w in 0..walks {
-        let h = fmu.new("walk");
-        let mut s = State::Instantiated;
-        let mut trace = Vec::new();
-        for _ in 0..calls {
-            let legal: Vec<Function> = Function::ALL
-                .iter()
-                .copied()
-                .filter(|&f| is_allowed(f, s) && !fmu.lacks(f))
-                .collect();
-            let forward = [
-                Function::EnterInitializationMode,
-                Function::ExitInitializationMode,
-                Function::DoStep,
-            ]
-            .into_iter()
-            .find(|f| legal.contains(f));
-            let f = if let Some(f) = forward.filter(|_| next() % 2 == 0) {
-                f
-            } else if next() % 4 != 0 && !legal.is_empty() {
-                legal[next() % legal.len()]
-            } else {
-                Function::ALL[next() % Function::ALL.len()]
-            };
-            trace.push(format!("{} in {s:?}", name(f)));
-            // The last calls, for the messages.
-            let tail = &trace[trace.len().saturating_sub(20)..];
-            let status = unsafe { call(fmu, &h, f, Some(s)) };
-            let msgs = h.rec.take();
-            let errors: Vec<_> = msgs
-                .iter()
-                .filter(|m| m.status == fmi2Error as c_int)
-                .collect();
-            if legal.contains(&f) {
-                assert_eq!(status, fmi2OK, "{} walk {w}: {tail:?}: {msgs:?}", fmu.model);
-                assert!(
-                    errors.is_empty(),
-                    "{} walk {w}: {tail:?}: {errors:?}",
-                    fmu.model
-                );
-                steps += (f == Function::DoStep) as usize;
-                s = after(f, s);
-            } else {
-                assert_eq!(
-                    status, fmi2Error,
-                    "{} walk {w}: {tail:?}: {msgs:?}",
-                    fmu.model
-                );
-                assert!(
-                    errors.iter().any(|m| m.text.starts_with(name(f))),
-                    "{} walk {w}: {tail:?}: {msgs:?}",
-                    fmu.model
-                );
-                s = refused_state(s);
-            }
-            made += 1;
-            visited |= s.bit();
-        }
-        let tail = &trace[trace.len().saturating_sub(20)..];
-        assert_eq!(
-            state_via_abi(fmu, &h),
-            s,
-            "{} walk {w}: {tail:?}",
-            fmu.model
-        );
-    }
-    // The walks must get everywhere valid calls lead, or they prove little.
-    for s in [
+    const REACHABLE: &'static [State] = REACHABLE;
+    const ALL_STATES: &'static [State] = ALL_STATES;
+    const FUNCTIONS: &'static [Function] = Function::ALL;
+    const LIFE_CYCLE: &'static [State] = &[
         State::Instantiated,
         State::InitializationMode,
         State::StepComplete,
         State::Terminated,
         State::Error,
-    ] {
-        assert!(
-            visited & s.bit() != 0,
-            "{}: no walk reached {s:?}",
-            fmu.model
-        );
+    ];
+    const FORWARD: [Function; 3] = [
+        Function::EnterInitializationMode,
+        Function::ExitInitializationMode,
+        Function::DoStep,
+    ];
+    const DO_STEP: Function = Function::DoStep;
+    const INSTANTIATED: State = State::Instantiated;
+    const ERROR: State = State::Error;
+    const FATAL: State = State::Fatal;
+
+    fn allowed(f: Function) -> u16 {
+        allowed(f)
     }
-    assert!(
-        steps >= walks,
-        "{}: only {steps} steps in {walks} walks",
-        fmu.model
-    );
-    made
+    fn bit(s: State) -> u16 {
+        s.bit()
+    }
+    fn state_name(s: State) -> &'static str {
+        s.name()
+    }
+    fn name(f: Function) -> &'static str {
+        name(f)
+    }
+    /// The diagram of FMI 2.0.4 §4.2.4.
+    fn after(f: Function, s: State) -> State {
+        match f {
+            Function::EnterInitializationMode => State::InitializationMode,
+            Function::ExitInitializationMode | Function::DoStep => State::StepComplete,
+            Function::Terminate => State::Terminated,
+            Function::Reset => State::Instantiated,
+            _ => s,
+        }
+    }
+    fn model(&self) -> &str {
+        self.model
+    }
+    fn lacks(&self, f: Function) -> bool {
+        Fmu::lacks(self, f)
+    }
+    fn new_instance(&self) -> Harness {
+        self.new("walk")
+    }
+    fn null_instance(&self) -> Harness {
+        Harness {
+            c: ptr::null_mut(),
+            rec: Box::default(),
+            api: self.api,
+        }
+    }
+    fn in_state(&self, s: State) -> Option<Harness> {
+        Fmu::in_state(self, s)
+    }
+    unsafe fn call(&self, h: &Harness, f: Function, in_state: Option<State>) -> Outcome {
+        match call(self, h, f, in_state) {
+            fmi2Status::fmi2OK => Outcome::Ok,
+            fmi2Status::fmi2Error => Outcome::Error,
+            _ => Outcome::Other,
+        }
+    }
+    fn take(h: &Harness) -> Vec<Logged> {
+        h.rec
+            .take()
+            .into_iter()
+            .map(|m| Logged {
+                error: m.status == fmi2Error as libc::c_int && m.category == "logStatusError",
+                text: m.text,
+            })
+            .collect()
+    }
+    fn recovers(&self, h: &Harness) {
+        h.ok(unsafe { (self.api.reset)(h.c) });
+        h.init();
+        h.ok(h.step(0.0, self.step));
+    }
 }
 
-/// Every function refuses a NULL instance, and `fmi2FreeInstance(NULL)` is
-/// harmless.
+/// Every function refuses a NULL instance, and `fmi2FreeInstance(NULL)` is harmless.
 pub fn every_function_refuses_a_null_instance(fmu: &Fmu) {
-    let h = Harness {
-        c: ptr::null_mut(),
-        rec: Box::default(),
-        api: fmu.api,
-    };
-    for &f in Function::ALL {
-        let status = unsafe { call(fmu, &h, f, None) };
-        assert_eq!(status, fmi2Error, "{} {}(NULL)", fmu.model, name(f));
-    }
+    crate::machine::every_function_refuses_a_null_instance(fmu);
     unsafe { (fmu.api.free_instance)(ptr::null_mut()) };
 }
 
@@ -929,12 +798,12 @@ macro_rules! fmi2_conformance {
                 let states = $crate::fmi2::suite::REACHABLE.len()
                     - fmu.step_failed.is_none() as usize
                     - fmu.fatal.is_none() as usize;
-                let n = $crate::fmi2::suite::every_function_in_every_state_follows_the_table(&fmu);
+                let n = $crate::machine::every_function_in_every_state_follows_the_table(&fmu);
                 assert_eq!(n, states * $crate::fmi2::suite::Function::ALL.len());
             }
             #[test]
             fn random_walks_follow_the_table() {
-                let n = $crate::fmi2::suite::random_walks_follow_the_table(&fmu(), 40, 150);
+                let n = $crate::machine::random_walks_follow_the_table(&fmu(), 40, 150);
                 assert_eq!(n, 40 * 150);
             }
             #[test]
