@@ -214,9 +214,9 @@ pub fn random_walks_follow_the_table<S: Standard>(fmu: &S, walks: usize, calls: 
                 .filter(|&f| S::is_allowed(f, s) && !fmu.lacks(f))
                 .collect();
             let forward = S::FORWARD.into_iter().find(|f| legal.contains(f));
-            let f = if let Some(f) = forward.filter(|_| next() % 2 == 0) {
+            let f = if let Some(f) = forward.filter(|_| next().is_multiple_of(2)) {
                 f
-            } else if next() % 4 != 0 && !legal.is_empty() {
+            } else if !next().is_multiple_of(4) && !legal.is_empty() {
                 legal[next() % legal.len()]
             } else {
                 S::FUNCTIONS[next() % S::FUNCTIONS.len()]

@@ -915,11 +915,11 @@ impl<'f, M: Model> Harness<'f, M> {
         let mut dt = false;
         for (vr, val) in vrs.iter().zip(values) {
             let v = self.f.var(*vr).expect("checked above");
-            if !v.settable(x.s).is_ok() {
+            if v.settable(x.s).is_err() {
                 return (Expect::Err, false, false);
             }
             if let Some(val) = val {
-                if !v.check_range(*val).is_ok() {
+                if v.check_range(*val).is_err() {
                     return (Expect::Err, false, false);
                 }
                 if v.causality == Causality::Parameter {

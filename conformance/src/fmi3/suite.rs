@@ -68,20 +68,20 @@ impl Fmu {
     }
 
     /// A fresh instance, Instantiated.
-    pub fn new(&self, name: &str) -> Harness {
+    pub fn instantiate(&self, name: &str) -> Harness {
         Harness::new(self.api, name, &self.token, None)
     }
 
     /// A fresh instance in Step Mode at t = 0.
     pub fn ready(&self, name: &str) -> Harness {
-        let h = self.new(name);
+        let h = self.instantiate(name);
         h.init();
         h
     }
 
     /// Drives a fresh instance into `s`; `None` if this FMU cannot get there.
     pub fn in_state(&self, s: State) -> Option<Harness> {
-        let h = self.new("conformance");
+        let h = self.instantiate("conformance");
         match s {
             State::Instantiated => {}
             State::InitializationMode => h.ok(unsafe {
@@ -215,7 +215,7 @@ pub fn name(f: Function) -> &'static str {
 }
 
 /// The serialized bytes of state `st` of `h` (which must succeed).
-pub fn serialize(h: &Harness, st: fmi3FMUState) -> Vec<u8> {
+fn serialize(h: &Harness, st: fmi3FMUState) -> Vec<u8> {
     let mut n = 0usize;
     h.ok(unsafe { (h.api.serialized_fmu_state_size)(h.c, st, &mut n) });
     let mut blob = vec![0u8; n];
@@ -395,7 +395,7 @@ impl Standard for Fmu {
         Fmu::lacks(self, f)
     }
     fn new_instance(&self) -> Harness {
-        self.new("walk")
+        self.instantiate("walk")
     }
     fn null_instance(&self) -> Harness {
         Harness {
