@@ -798,8 +798,14 @@ impl<'f, M: Model> Harness<'f, M> {
                         Expect::Err
                     },
                 ),
-                // Reset is allowed in every state this model reaches.
-                _ => ((api.reset)(c), Expect::Ok),
+                _ => (
+                    (api.reset)(c),
+                    if x.may(Function::Reset) {
+                        Expect::Ok
+                    } else {
+                        Expect::Err
+                    },
+                ),
             }
         };
         if self.check(k, fname, got, want) {
@@ -1371,7 +1377,7 @@ impl<'f, M: Model> Harness<'f, M> {
                 ) && v != fmi2False
                 {
                     self.fail(format!(
-                        "fmi2Terminated = {v}: this model never asks to stop"
+                        "fmi2Terminated = {v}: the models checked here never ask to stop"
                     ));
                 }
             }
