@@ -275,3 +275,179 @@ pub fn every_function_refuses_a_null_instance<S: Standard>(fmu: &S) {
         );
     }
 }
+
+/// The FMU-state functions of one standard, for the checks of bad states
+/// and round trips, which read the same for both.
+pub trait Snapshots: Standard {
+    /// The opaque `fmi2FMUstate` / `fmi3FMUState` pointer.
+    type FmuState: Copy + PartialEq + Debug;
+    const NO_STATE: Self::FmuState;
+    const SET_STATE: Self::Function;
+    const SERIALIZE: Self::Function;
+    const DESERIALIZE: Self::Function;
+
+    /// A fresh instance, initialised, at t = 0.
+    fn ready(&self, name: &str) -> Self::Harness;
+    /// `n` steps of the suite's input trajectory from `t` (step `j0` on),
+    /// with every output as bits after each; the FMU's time at the end.
+    fn run(&self, h: &Self::Harness, t: f64, j0: usize, n: usize) -> (f64, Vec<Vec<u64>>);
+    /// Every output as bits.
+    fn outputs(&self, h: &Self::Harness) -> Vec<u64>;
+    /// The FMU's communication time, s.
+    fn time(&self, h: &Self::Harness) -> f64;
+    /// Asserts `Outcome::Ok`, with the log in the message.
+    fn ok(h: &Self::Harness, o: Outcome);
+    fn get_state(&self, h: &Self::Harness, st: &mut Self::FmuState) -> Outcome;
+    fn set_state(&self, h: &Self::Harness, st: Self::FmuState) -> Outcome;
+    fn free_state(&self, h: &Self::Harness, st: &mut Self::FmuState) -> Outcome;
+    /// The serialized bytes of `st` (which must succeed).
+    fn serialize(&self, h: &Self::Harness, st: Self::FmuState) -> Vec<u8>;
+    /// Serializes `st` into a buffer of the caller's size.
+    fn serialize_into(&self, h: &Self::Harness, st: Self::FmuState, buf: &mut [u8]) -> Outcome;
+    fn deserialize(&self, h: &Self::Harness, bytes: &[u8], st: &mut Self::FmuState) -> Outcome;
+}
+
+/// Asserts that `status` is an error whose last logged message is an error
+/// naming `function` and containing `parts`, and that the outputs of `h`
+/// are still `before`, bit for bit (a refused call changes nothing).
+pub fn refused<S: Snapshots>(
+    fmu: &S,
+    h: &S::Harness,
+    status: Outcome,
+    function: &str,
+    parts: &[&str],
+    before: &[u64],
+) {
+    let msgs = S::take(h);
+    assert_eq!(
+        status,
+        Outcome::Error,
+        "{} {function}: {msgs:?}",
+        fmu.model()
+    );
+    let last = msgs.last().expect("an error must be logged");
+    assert!(
+        last.error,
+        "{function}: the last message is not an error: {msgs:?}"
+    );
+    assert!(
+        last.text.starts_with(function) && parts.iter().all(|p| last.text.contains(p)),
+        "{:?} does not name {function} and contain {parts:?}",
+        last.text
+    );
+    assert_eq!(
+        fmu.outputs(h),
+        before,
+        "{function}: a refused call changed an output"
+    );
+}
+
+/// Damaged blobs ([`crate::blob::damages`]), a buffer of the wrong size,
+/// and stale or foreign state pointers are refused with a message naming
+/// the defect; no state is handed out and no output changes; the good blob
+/// is still accepted and restores the source's outputs.
+pub fn bad_states_are_refused<S: Snapshots>(fmu: &S) {
+    let model = fmu.model();
+    let f = fmu.ready("source");
+    fmu.run(&f, 0.0, 0, 10);
+    let mut s = S::NO_STATE;
+    S::ok(&f, fmu.get_state(&f, &mut s));
+    let good = fmu.serialize(&f, s);
+    let mut small = vec![0u8; good.len() - 1];
+    let before = fmu.outputs(&f);
+    let status = fmu.serialize_into(&f, s, &mut small);
+    let serialize = S::name(S::SERIALIZE);
+    refused(fmu, &f, status, serialize, &["this state takes"], &before);
+    S::ok(&f, fmu.set_state(&f, s));
+
+    let g = fmu.ready("target");
+    fmu.run(&g, 0.0, 3, 4);
+    let mut saved = S::NO_STATE;
+    S::ok(&g, fmu.get_state(&g, &mut saved));
+    let before = fmu.outputs(&g);
+    let (deserialize, set) = (S::name(S::DESERIALIZE), S::name(S::SET_STATE));
+    for d in crate::blob::damages(&good) {
+        let mut out = S::NO_STATE;
+        let status = fmu.deserialize(&g, &d.bytes, &mut out);
+        assert_eq!(
+            out,
+            S::NO_STATE,
+            "{model}: a state was returned for a blob {}",
+            d.what
+        );
+        refused(fmu, &g, status, deserialize, d.message, &before);
+        S::ok(&g, fmu.set_state(&g, saved));
+    }
+    // A state of another instance, and a freed one.
+    let live = ["is not a live state of this instance"];
+    let status = fmu.set_state(&g, s);
+    refused(fmu, &g, status, set, &live, &before);
+    let mut gone = S::NO_STATE;
+    S::ok(&g, fmu.get_state(&g, &mut gone));
+    let stale = gone;
+    S::ok(&g, fmu.free_state(&g, &mut gone));
+    assert_eq!(
+        gone,
+        S::NO_STATE,
+        "{model}: freeing a state sets the pointer to NULL"
+    );
+    let status = fmu.set_state(&g, stale);
+    refused(fmu, &g, status, set, &live, &before);
+    // Freeing a NULL state is harmless.
+    S::ok(&g, fmu.free_state(&g, &mut gone));
+    // The good blob is still accepted.
+    let mut back = S::NO_STATE;
+    S::ok(&g, fmu.deserialize(&g, &good, &mut back));
+    S::ok(&g, fmu.set_state(&g, back));
+    S::ok(&f, fmu.set_state(&f, s));
+    assert_eq!(
+        fmu.outputs(&g),
+        fmu.outputs(&f),
+        "{model}: the good blob restores the source's outputs"
+    );
+    S::ok(&g, fmu.free_state(&g, &mut back));
+    S::ok(&g, fmu.free_state(&g, &mut saved));
+    S::ok(&f, fmu.free_state(&f, &mut s));
+}
+
+/// An FMU state, restored in the same instance or serialized into another,
+/// continues bit for bit, with its time; serializing the restored state
+/// gives the same bytes again.
+pub fn fmu_states_round_trip_bit_identically<S: Snapshots>(fmu: &S) {
+    let model = fmu.model();
+    let a = fmu.ready("a");
+    let (t1, _) = fmu.run(&a, 0.0, 0, 20);
+    let mut s = S::NO_STATE;
+    S::ok(&a, fmu.get_state(&a, &mut s));
+    let (_, first) = fmu.run(&a, t1, 20, 30);
+    S::ok(&a, fmu.set_state(&a, s));
+    assert_eq!(fmu.time(&a), t1, "{model}: the state's time comes back");
+    let (_, again) = fmu.run(&a, t1, 20, 30);
+    assert_eq!(
+        first, again,
+        "{model}: the continuation after restoring the state differs"
+    );
+
+    let blob = fmu.serialize(&a, s);
+    let b = fmu.ready("b");
+    let mut s2 = S::NO_STATE;
+    S::ok(&b, fmu.deserialize(&b, &blob, &mut s2));
+    assert_eq!(
+        fmu.serialize(&b, s2),
+        blob,
+        "{model}: re-serialized bytes differ"
+    );
+    S::ok(&b, fmu.set_state(&b, s2));
+    assert_eq!(fmu.time(&b), t1, "{model}: the state's time comes back");
+    let (_, moved) = fmu.run(&b, t1, 20, 30);
+    assert_eq!(
+        first, moved,
+        "{model}: the continuation in another instance differs"
+    );
+    S::ok(&a, fmu.free_state(&a, &mut s));
+    S::ok(&b, fmu.free_state(&b, &mut s2));
+    assert!(
+        s == S::NO_STATE && s2 == S::NO_STATE,
+        "{model}: freed states are NULL"
+    );
+}

@@ -27,7 +27,7 @@
 //! refused with a message naming the defect; and FMU states, in memory and
 //! serialized into another instance, continue bit for bit.
 use super::{Api, Harness};
-use crate::machine::{Logged, Outcome, Standard};
+use crate::machine::{Logged, Outcome, Snapshots, Standard};
 use ::fmi2::state::{allowed, is_allowed};
 pub use ::fmi2::state::{Function, State};
 use ::fmi2::types::*;
@@ -496,11 +496,7 @@ impl Standard for Fmu {
         Fmu::in_state(self, s)
     }
     unsafe fn call(&self, h: &Harness, f: Function, in_state: Option<State>) -> Outcome {
-        match call(self, h, f, in_state) {
-            fmi2Status::fmi2OK => Outcome::Ok,
-            fmi2Status::fmi2Error => Outcome::Error,
-            _ => Outcome::Other,
-        }
+        outcome(call(self, h, f, in_state))
     }
     fn take(h: &Harness) -> Vec<Logged> {
         h.rec
@@ -523,32 +519,6 @@ impl Standard for Fmu {
 pub fn every_function_refuses_a_null_instance(fmu: &Fmu) {
     crate::machine::every_function_refuses_a_null_instance(fmu);
     unsafe { (fmu.api.free_instance)(ptr::null_mut()) };
-}
-
-/// Asserts that `status` is `fmi2Error` with an error message naming
-/// `function` and containing `parts`, and that the outputs of `h` are still
-/// `before`, bit for bit (a refused call changes nothing).
-fn refused(
-    fmu: &Fmu,
-    h: &Harness,
-    status: fmi2Status,
-    function: &str,
-    parts: &[&str],
-    before: &[u64],
-) {
-    h.err(status, parts);
-    let last = h.rec.all().pop().unwrap();
-    assert!(
-        last.text.starts_with(function),
-        "{:?} does not name {function}",
-        last.text
-    );
-    assert_eq!(
-        fmu.outputs(h),
-        before,
-        "{function}: a refused call changed an output"
-    );
-    h.rec.take();
 }
 
 /// NULL argument pointers: refused with a message naming the argument,
@@ -610,7 +580,7 @@ pub fn null_arguments_are_refused(fmu: &Fmu) {
                 _ => break,
             }
         };
-        refused(fmu, &h, status, function, &["NULL"], &before);
+        crate::machine::refused(fmu, &h, outcome(status), function, &["NULL"], &before);
         assert!(other.is_null(), "{function}: a state was handed out");
         h.ok(unsafe { (api.set_fmu_state)(c, st) });
         k += 1;
@@ -619,148 +589,60 @@ pub fn null_arguments_are_refused(fmu: &Fmu) {
     h.ok(unsafe { (api.free_fmu_state)(c, &mut st) });
 }
 
-/// Damaged blobs and stale or foreign state pointers are refused with a
-/// message naming the defect; no state is handed out and nothing changes.
-pub fn bad_states_are_refused(fmu: &Fmu) {
-    let api = fmu.api;
-    let f = fmu.ready("source");
-    fmu.run(&f, 0.0, 0, 10);
-    let mut s: fmi2FMUstate = ptr::null_mut();
-    unsafe {
-        f.ok((api.get_fmu_state)(f.c, &mut s));
-        let good = serialize(&f, s);
-        // A buffer of the wrong size.
-        let mut small = vec![0u8; good.len() - 1];
-        let before = fmu.outputs(&f);
-        let status =
-            (api.serialize_fmu_state)(f.c, s, small.as_mut_ptr() as *mut fmi2Byte, small.len());
-        refused(
-            fmu,
-            &f,
-            status,
-            "fmi2SerializeFMUstate",
-            &["this state takes"],
-            &before,
-        );
-        f.ok((api.set_fmu_state)(f.c, s));
-
-        let g = fmu.ready("target");
-        fmu.run(&g, 0.0, 3, 4);
-        let mut saved: fmi2FMUstate = ptr::null_mut();
-        g.ok((api.get_fmu_state)(g.c, &mut saved));
-        let before = fmu.outputs(&g);
-        for d in crate::blob::damages(&good) {
-            let mut out: fmi2FMUstate = ptr::null_mut();
-            let status = (api.de_serialize_fmu_state)(
-                g.c,
-                d.bytes.as_ptr() as *const fmi2Byte,
-                d.bytes.len(),
-                &mut out,
-            );
-            assert!(
-                out.is_null(),
-                "{}: a state was returned for a blob {}",
-                fmu.model,
-                d.what
-            );
-            refused(
-                fmu,
-                &g,
-                status,
-                "fmi2DeSerializeFMUstate",
-                d.message,
-                &before,
-            );
-            g.ok((api.set_fmu_state)(g.c, saved));
-        }
-        // A state of another instance, and a freed one.
-        let status = (api.set_fmu_state)(g.c, s);
-        refused(
-            fmu,
-            &g,
-            status,
-            "fmi2SetFMUstate",
-            &["is not a live state of this instance"],
-            &before,
-        );
-        let mut gone: fmi2FMUstate = ptr::null_mut();
-        g.ok((api.get_fmu_state)(g.c, &mut gone));
-        let stale = gone;
-        g.ok((api.free_fmu_state)(g.c, &mut gone));
-        assert!(gone.is_null(), "fmi2FreeFMUstate sets the pointer to NULL");
-        let status = (api.set_fmu_state)(g.c, stale);
-        refused(
-            fmu,
-            &g,
-            status,
-            "fmi2SetFMUstate",
-            &["is not a live state of this instance"],
-            &before,
-        );
-        // Freeing a NULL state is harmless.
-        g.ok((api.free_fmu_state)(g.c, &mut gone));
-        // The good blob is still accepted.
-        let mut back: fmi2FMUstate = ptr::null_mut();
-        g.ok((api.de_serialize_fmu_state)(
-            g.c,
-            good.as_ptr() as *const fmi2Byte,
-            good.len(),
-            &mut back,
-        ));
-        g.ok((api.set_fmu_state)(g.c, back));
-        f.ok((api.set_fmu_state)(f.c, s));
-        assert_eq!(
-            fmu.outputs(&g),
-            fmu.outputs(&f),
-            "the good blob restores the source's outputs"
-        );
-        g.ok((api.free_fmu_state)(g.c, &mut back));
-        g.ok((api.free_fmu_state)(g.c, &mut saved));
-        f.ok((api.free_fmu_state)(f.c, &mut s));
+fn outcome(s: fmi2Status) -> Outcome {
+    match s {
+        fmi2OK => Outcome::Ok,
+        fmi2Error => Outcome::Error,
+        _ => Outcome::Other,
     }
 }
 
-/// An FMU state, restored in the same instance or serialized into another,
-/// continues bit for bit; serializing the restored state gives the same
-/// bytes again.
-pub fn fmu_states_round_trip_bit_identically(fmu: &Fmu) {
-    let api = fmu.api;
-    let a = fmu.ready("a");
-    let (t1, _) = fmu.run(&a, 0.0, 0, 20);
-    let mut s: fmi2FMUstate = ptr::null_mut();
-    unsafe {
-        a.ok((api.get_fmu_state)(a.c, &mut s));
-        let (_, first) = fmu.run(&a, t1, 20, 30);
-        a.ok((api.set_fmu_state)(a.c, s));
-        assert_eq!(a.time(), t1, "the state's time comes back");
-        let (_, again) = fmu.run(&a, t1, 20, 30);
-        assert_eq!(
-            first, again,
-            "{}: the continuation after fmi2SetFMUstate differs",
-            fmu.model
-        );
+/// The FMU-state functions of FMI 2.0 for the checks of [`crate::machine`].
+impl Snapshots for Fmu {
+    type FmuState = fmi2FMUstate;
+    const NO_STATE: fmi2FMUstate = ptr::null_mut();
+    const SET_STATE: Function = Function::SetFMUstate;
+    const SERIALIZE: Function = Function::SerializeFMUstate;
+    const DESERIALIZE: Function = Function::DeSerializeFMUstate;
 
-        let blob = serialize(&a, s);
-        let b = fmu.ready("b");
-        let mut s2: fmi2FMUstate = ptr::null_mut();
-        b.ok((api.de_serialize_fmu_state)(
-            b.c,
-            blob.as_ptr() as *const fmi2Byte,
-            blob.len(),
-            &mut s2,
-        ));
-        assert_eq!(serialize(&b, s2), blob, "re-serialized bytes differ");
-        b.ok((api.set_fmu_state)(b.c, s2));
-        assert_eq!(b.time(), t1);
-        let (_, moved) = fmu.run(&b, t1, 20, 30);
-        assert_eq!(
-            first, moved,
-            "{}: the continuation in another instance differs",
-            fmu.model
-        );
-        a.ok((api.free_fmu_state)(a.c, &mut s));
-        b.ok((api.free_fmu_state)(b.c, &mut s2));
-        assert!(s.is_null() && s2.is_null());
+    fn ready(&self, name: &str) -> Harness {
+        Fmu::ready(self, name)
+    }
+    fn run(&self, h: &Harness, t: f64, j0: usize, n: usize) -> (f64, Vec<Vec<u64>>) {
+        Fmu::run(self, h, t, j0, n)
+    }
+    fn outputs(&self, h: &Harness) -> Vec<u64> {
+        Fmu::outputs(self, h)
+    }
+    fn time(&self, h: &Harness) -> f64 {
+        h.time()
+    }
+    fn ok(h: &Harness, o: Outcome) {
+        assert_eq!(o, Outcome::Ok, "messages: {:?}", h.rec.texts());
+    }
+    fn get_state(&self, h: &Harness, st: &mut fmi2FMUstate) -> Outcome {
+        outcome(unsafe { (self.api.get_fmu_state)(h.c, st) })
+    }
+    fn set_state(&self, h: &Harness, st: fmi2FMUstate) -> Outcome {
+        outcome(unsafe { (self.api.set_fmu_state)(h.c, st) })
+    }
+    fn free_state(&self, h: &Harness, st: &mut fmi2FMUstate) -> Outcome {
+        outcome(unsafe { (self.api.free_fmu_state)(h.c, st) })
+    }
+    fn serialize(&self, h: &Harness, st: fmi2FMUstate) -> Vec<u8> {
+        serialize(h, st)
+    }
+    fn serialize_into(&self, h: &Harness, st: fmi2FMUstate, buf: &mut [u8]) -> Outcome {
+        let n = buf.len();
+        outcome(unsafe {
+            (self.api.serialize_fmu_state)(h.c, st, buf.as_mut_ptr() as *mut fmi2Byte, n)
+        })
+    }
+    fn deserialize(&self, h: &Harness, bytes: &[u8], st: &mut fmi2FMUstate) -> Outcome {
+        let n = bytes.len();
+        outcome(unsafe {
+            (self.api.de_serialize_fmu_state)(h.c, bytes.as_ptr() as *const fmi2Byte, n, st)
+        })
     }
 }
 
@@ -816,11 +698,11 @@ macro_rules! fmi2_conformance {
             }
             #[test]
             fn bad_states_are_refused() {
-                $crate::fmi2::suite::bad_states_are_refused(&fmu());
+                $crate::machine::bad_states_are_refused(&fmu());
             }
             #[test]
             fn fmu_states_round_trip_bit_identically() {
-                $crate::fmi2::suite::fmu_states_round_trip_bit_identically(&fmu());
+                $crate::machine::fmu_states_round_trip_bit_identically(&fmu());
             }
         }
     };

@@ -9,7 +9,7 @@
 //! capabilities are read from the FMI 3.0 model description.
 use super::{Api, Harness};
 use crate::fmi2::suite::declared_absent;
-use crate::machine::{Logged, Outcome, Standard};
+use crate::machine::{Logged, Outcome, Snapshots, Standard};
 use ::fmi2::Model;
 use ::fmi3::state::{allowed, is_allowed};
 pub use ::fmi3::state::{Function, State};
@@ -408,11 +408,7 @@ impl Standard for Fmu {
         Fmu::in_state(self, s)
     }
     unsafe fn call(&self, h: &Harness, f: Function, in_state: Option<State>) -> Outcome {
-        match call(self, h, f, in_state) {
-            fmi3Status::fmi3OK => Outcome::Ok,
-            fmi3Status::fmi3Error => Outcome::Error,
-            _ => Outcome::Other,
-        }
+        outcome(call(self, h, f, in_state))
     }
     fn take(h: &Harness) -> Vec<Logged> {
         h.rec
@@ -435,31 +431,6 @@ impl Standard for Fmu {
 pub fn every_function_refuses_a_null_instance(fmu: &Fmu) {
     crate::machine::every_function_refuses_a_null_instance(fmu);
     unsafe { (fmu.api.free_instance)(ptr::null_mut()) };
-}
-
-/// `status` is `fmi3Error` with an error naming `function` and containing
-/// `parts`, and the outputs of `h` are still `before`, bit for bit.
-fn refused(
-    fmu: &Fmu,
-    h: &Harness,
-    status: fmi3Status,
-    function: &str,
-    parts: &[&str],
-    before: &[u64],
-) {
-    h.err(status, parts);
-    let last = h.rec.all().pop().unwrap();
-    assert!(
-        last.text.starts_with(function),
-        "{:?} does not name {function}",
-        last.text
-    );
-    assert_eq!(
-        fmu.outputs(h),
-        before,
-        "{function}: a refused call changed an output"
-    );
-    h.rec.take();
 }
 
 /// NULL argument pointers: refused with a message naming the argument, no
@@ -521,7 +492,7 @@ pub fn null_arguments_are_refused(fmu: &Fmu) {
                 _ => break,
             }
         };
-        refused(fmu, &h, status, function, &["NULL"], &before);
+        crate::machine::refused(fmu, &h, outcome(status), function, &["NULL"], &before);
         assert!(other.is_null(), "{function}: a state was handed out");
         h.ok(unsafe { (api.set_fmu_state)(c, st) });
         k += 1;
@@ -530,138 +501,56 @@ pub fn null_arguments_are_refused(fmu: &Fmu) {
     h.ok(unsafe { (api.free_fmu_state)(c, &mut st) });
 }
 
-/// Damaged blobs and stale or foreign state pointers are refused with a
-/// message naming the defect; no state is handed out and nothing changes.
-pub fn bad_states_are_refused(fmu: &Fmu) {
-    let api = fmu.api;
-    let f = fmu.ready("source");
-    fmu.run(&f, 0.0, 0, 10);
-    let mut s: fmi3FMUState = ptr::null_mut();
-    unsafe {
-        f.ok((api.get_fmu_state)(f.c, &mut s));
-        let good = serialize(&f, s);
-        let mut small = vec![0u8; good.len() - 1];
-        let before = fmu.outputs(&f);
-        let status = (api.serialize_fmu_state)(f.c, s, small.as_mut_ptr(), small.len());
-        refused(
-            fmu,
-            &f,
-            status,
-            "fmi3SerializeFMUState",
-            &["this state takes"],
-            &before,
-        );
-        f.ok((api.set_fmu_state)(f.c, s));
-
-        let g = fmu.ready("target");
-        fmu.run(&g, 0.0, 3, 4);
-        let mut saved: fmi3FMUState = ptr::null_mut();
-        g.ok((api.get_fmu_state)(g.c, &mut saved));
-        let before = fmu.outputs(&g);
-        for d in crate::blob::damages(&good) {
-            let mut out: fmi3FMUState = ptr::null_mut();
-            let status =
-                (api.deserialize_fmu_state)(g.c, d.bytes.as_ptr(), d.bytes.len(), &mut out);
-            assert!(
-                out.is_null(),
-                "{}: a state was returned for a blob {}",
-                fmu.model,
-                d.what
-            );
-            refused(
-                fmu,
-                &g,
-                status,
-                "fmi3DeserializeFMUState",
-                d.message,
-                &before,
-            );
-            g.ok((api.set_fmu_state)(g.c, saved));
-        }
-        let status = (api.set_fmu_state)(g.c, s);
-        refused(
-            fmu,
-            &g,
-            status,
-            "fmi3SetFMUState",
-            &["is not a live state of this instance"],
-            &before,
-        );
-        let mut gone: fmi3FMUState = ptr::null_mut();
-        g.ok((api.get_fmu_state)(g.c, &mut gone));
-        let stale = gone;
-        g.ok((api.free_fmu_state)(g.c, &mut gone));
-        assert!(gone.is_null(), "fmi3FreeFMUState sets the pointer to NULL");
-        let status = (api.set_fmu_state)(g.c, stale);
-        refused(
-            fmu,
-            &g,
-            status,
-            "fmi3SetFMUState",
-            &["is not a live state of this instance"],
-            &before,
-        );
-        g.ok((api.free_fmu_state)(g.c, &mut gone));
-        let mut back: fmi3FMUState = ptr::null_mut();
-        g.ok((api.deserialize_fmu_state)(
-            g.c,
-            good.as_ptr(),
-            good.len(),
-            &mut back,
-        ));
-        g.ok((api.set_fmu_state)(g.c, back));
-        f.ok((api.set_fmu_state)(f.c, s));
-        assert_eq!(
-            fmu.outputs(&g),
-            fmu.outputs(&f),
-            "the good blob restores the source's outputs"
-        );
-        g.ok((api.free_fmu_state)(g.c, &mut back));
-        g.ok((api.free_fmu_state)(g.c, &mut saved));
-        f.ok((api.free_fmu_state)(f.c, &mut s));
+fn outcome(s: fmi3Status) -> Outcome {
+    match s {
+        fmi3OK => Outcome::Ok,
+        fmi3Error => Outcome::Error,
+        _ => Outcome::Other,
     }
 }
 
-/// An FMU state, restored in the same instance or serialized into another,
-/// continues bit for bit; re-serializing it gives the same bytes.
-pub fn fmu_states_round_trip_bit_identically(fmu: &Fmu) {
-    let api = fmu.api;
-    let a = fmu.ready("a");
-    let (t1, _) = fmu.run(&a, 0.0, 0, 20);
-    let mut s: fmi3FMUState = ptr::null_mut();
-    unsafe {
-        a.ok((api.get_fmu_state)(a.c, &mut s));
-        let (_, first) = fmu.run(&a, t1, 20, 30);
-        a.ok((api.set_fmu_state)(a.c, s));
-        assert_eq!(a.float64(fmu.time), t1, "the state's time comes back");
-        let (_, again) = fmu.run(&a, t1, 20, 30);
-        assert_eq!(
-            first, again,
-            "{}: the continuation after fmi3SetFMUState differs",
-            fmu.model
-        );
+/// The FMU-state functions of FMI 3.0 for the checks of [`crate::machine`].
+impl Snapshots for Fmu {
+    type FmuState = fmi3FMUState;
+    const NO_STATE: fmi3FMUState = ptr::null_mut();
+    const SET_STATE: Function = Function::SetFMUState;
+    const SERIALIZE: Function = Function::SerializeFMUState;
+    const DESERIALIZE: Function = Function::DeserializeFMUState;
 
-        let blob = serialize(&a, s);
-        let b = fmu.ready("b");
-        let mut s2: fmi3FMUState = ptr::null_mut();
-        b.ok((api.deserialize_fmu_state)(
-            b.c,
-            blob.as_ptr(),
-            blob.len(),
-            &mut s2,
-        ));
-        assert_eq!(serialize(&b, s2), blob, "re-serialized bytes differ");
-        b.ok((api.set_fmu_state)(b.c, s2));
-        assert_eq!(b.float64(fmu.time), t1);
-        let (_, moved) = fmu.run(&b, t1, 20, 30);
-        assert_eq!(
-            first, moved,
-            "{}: the continuation in another instance differs",
-            fmu.model
-        );
-        a.ok((api.free_fmu_state)(a.c, &mut s));
-        b.ok((api.free_fmu_state)(b.c, &mut s2));
-        assert!(s.is_null() && s2.is_null());
+    fn ready(&self, name: &str) -> Harness {
+        Fmu::ready(self, name)
+    }
+    fn run(&self, h: &Harness, t: f64, j0: usize, n: usize) -> (f64, Vec<Vec<u64>>) {
+        Fmu::run(self, h, t, j0, n)
+    }
+    fn outputs(&self, h: &Harness) -> Vec<u64> {
+        Fmu::outputs(self, h)
+    }
+    fn time(&self, h: &Harness) -> f64 {
+        h.float64(self.time)
+    }
+    fn ok(h: &Harness, o: Outcome) {
+        assert_eq!(o, Outcome::Ok, "messages: {:?}", h.rec.texts());
+    }
+    fn get_state(&self, h: &Harness, st: &mut fmi3FMUState) -> Outcome {
+        outcome(unsafe { (self.api.get_fmu_state)(h.c, st) })
+    }
+    fn set_state(&self, h: &Harness, st: fmi3FMUState) -> Outcome {
+        outcome(unsafe { (self.api.set_fmu_state)(h.c, st) })
+    }
+    fn free_state(&self, h: &Harness, st: &mut fmi3FMUState) -> Outcome {
+        outcome(unsafe { (self.api.free_fmu_state)(h.c, st) })
+    }
+    fn serialize(&self, h: &Harness, st: fmi3FMUState) -> Vec<u8> {
+        serialize(h, st)
+    }
+    fn serialize_into(&self, h: &Harness, st: fmi3FMUState, buf: &mut [u8]) -> Outcome {
+        let n = buf.len();
+        outcome(unsafe { (self.api.serialize_fmu_state)(h.c, st, buf.as_mut_ptr(), n) })
+    }
+    fn deserialize(&self, h: &Harness, bytes: &[u8], st: &mut fmi3FMUState) -> Outcome {
+        let n = bytes.len();
+        outcome(unsafe { (self.api.deserialize_fmu_state)(h.c, bytes.as_ptr(), n, st) })
     }
 }
 
@@ -712,11 +601,11 @@ macro_rules! fmi3_conformance {
             }
             #[test]
             fn bad_states_are_refused() {
-                $crate::fmi3::suite::bad_states_are_refused(&fmu());
+                $crate::machine::bad_states_are_refused(&fmu());
             }
             #[test]
             fn fmu_states_round_trip_bit_identically() {
-                $crate::fmi3::suite::fmu_states_round_trip_bit_identically(&fmu());
+                $crate::machine::fmu_states_round_trip_bit_identically(&fmu());
             }
         }
     };
