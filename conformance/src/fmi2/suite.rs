@@ -598,6 +598,10 @@ fn outcome(s: fmi2Status) -> Outcome {
 }
 
 /// The FMU-state functions of FMI 2.0 for the checks of [`crate::machine`].
+// The FMU states are opaque handles that the layer checks before use (it
+// refuses stale and foreign ones, which is what these checks test), so any
+// pointer may be passed.
+#[allow(clippy::not_unsafe_ptr_arg_deref)]
 impl Snapshots for Fmu {
     type FmuState = fmi2FMUstate;
     const NO_STATE: fmi2FMUstate = ptr::null_mut();

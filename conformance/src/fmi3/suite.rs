@@ -510,6 +510,10 @@ fn outcome(s: fmi3Status) -> Outcome {
 }
 
 /// The FMU-state functions of FMI 3.0 for the checks of [`crate::machine`].
+// The FMU states are opaque handles that the layer checks before use (it
+// refuses stale and foreign ones, which is what these checks test), so any
+// pointer may be passed.
+#[allow(clippy::not_unsafe_ptr_arg_deref)]
 impl Snapshots for Fmu {
     type FmuState = fmi3FMUState;
     const NO_STATE: fmi3FMUState = ptr::null_mut();
