@@ -12,6 +12,7 @@ step "every binary in the FMUs: exports, imports / GLIBC version, size (scripts/
 bash scripts/check_binaries.sh
 step "fmpy tests"
 "$PY" -m pytest -q tests/fmpy
+step "FMI cross-check: fmpy's validation of the tree, the references as regression bar (tests/crosscheck)"; "$PY" -m pytest -q tests/crosscheck
 step "win64 under wine, aarch64-linux under qemu-user, against linux64 (tests/cross)"
 "$PY" -m pytest -q tests/cross
 step "panic containment on win64: the fmi2 toy tests under wine"
