@@ -285,9 +285,12 @@ def assemble(fmu_dir: pathlib.Path = FMU_DIR, out: pathlib.Path = OUT_DIR, ref_d
 
     version = tool_version()
     if out.exists():
+        # Replace a tree this script wrote, never some other directory given by mistake.
+        if any(out.iterdir()) and not (out / "fmus").is_dir():
+            raise SystemExit(f"{out} exists and is no cross-check tree (no fmus/): not replacing it")
         shutil.rmtree(out)
     model_dirs = []
-    for fmi, _ in VERSIONS.items():
+    for fmi in VERSIONS:
         for model in MODELS:
             src = fmu_file(fmu_dir, fmi, model)
             ref = ref_dir / model

@@ -344,3 +344,14 @@ def test_script_help_names_update():
     p = subprocess.run([sys.executable, str(ROOT / "scripts" / "crosscheck.py"), "--help"],
                        capture_output=True, text=True, check=True)
     assert "--update" in p.stdout and "target/crosscheck" in p.stdout
+
+
+def test_assembly_refuses_to_replace_another_directory(tmp_path):
+    """The tree's directory is replaced on every run; a directory that is no
+    tree (given by mistake) is left alone, with an error naming it."""
+    keep = tmp_path / "notes"
+    keep.mkdir()
+    (keep / "mine.txt").write_text("not a cross-check tree")
+    with pytest.raises(SystemExit, match=f"{keep} exists and is no cross-check tree"):
+        xc.assemble(xc.FMU_DIR, keep)
+    assert (keep / "mine.txt").read_text() == "not a cross-check tree"
