@@ -56,6 +56,10 @@ _spec = importlib.util.spec_from_file_location("crosscheck", ROOT / "scripts" / 
 xc = importlib.util.module_from_spec(_spec)
 _spec.loader.exec_module(xc)
 
+#: fmpy's cross-check module imports from scipy.ndimage.filters, which
+#: scipy deprecates; not this project's to fix.
+pytestmark = pytest.mark.filterwarnings("ignore:Please import:DeprecationWarning")
+
 ULPS = 64
 PLANT_REL = 1e-9
 #: The platforms fmpy's validate_repo knows (it skips the others).
@@ -338,6 +342,23 @@ def test_the_grasp_touches_holds_and_loses_the_object():
     assert abs(np.mean(est["F_e"][held] - plant["true_F_e"][held])) < 0.5
     assert est["at_stop"][t > pulled].any(), "the fingers close onto the stop once the object is gone"
     assert plant["P1"].max() > xc.P_TARGET - xc.P_BAND and plant["P1"][-1] < 0.2 * plant["P1"].max()
+
+
+def test_the_readmes_figures_are_the_references():
+    """The model READMEs quote times from the references; a regenerated
+    reference must bring them along."""
+    _, plant, _ = ref_files("GripperPlant")
+    _, est, _ = ref_files("Mechanoreception")
+    t = plant["time"]
+    edge = lambda x, sign: t[np.nonzero(np.diff(x) * sign > 0)[0][0] + 1]
+    text = (xc.REF_DIR / "GripperPlant" / "README.md").read_text()
+    m = re.search(r"touch the spring at ([\d.]+) s and lose it at ([\d.]+) s", " ".join(text.split()))
+    assert m and (float(m[1]), float(m[2])) == (edge(plant["true_contact"], 1), edge(plant["true_contact"], -1))
+    text = " ".join((xc.REF_DIR / "Mechanoreception" / "README.md").read_text().split())
+    m = re.search(r"reports contact (\d+) ms after .* a contact loss at ([\d.]+) s", text)
+    onset = est["time"][np.nonzero(est["contact"] > 0)[0][0]]
+    assert m and int(m[1]) == round((onset - edge(plant["true_contact"], 1)) * 1e3)
+    assert float(m[2]) == edge(est["contact_lost"], 1)
 
 
 def test_script_help_names_update():
