@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="Mechanoreception" guid="{978a364f-2fb2-59ca-bc46-8ac391ad7a20}" description="Pressure-only proprioception and contact sensing for an antagonistic-bellows soft gripper" author="mechanoreception project" version="0.1.0" generationTool="mechanoreception-fmu 0.1.0 (Rust fmi2 layer)" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="Mechanoreception" guid="{eee12fe1-e3ea-5964-93c8-1a41ea278a20}" description="Pressure-only proprioception and contact sensing for an antagonistic-bellows soft gripper" author="mechanoreception project" version="0.1.0" generationTool="mechanoreception-fmu 0.1.0 (Rust fmi2 layer)" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="Mechanoreception" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="Pa">
@@ -189,6 +189,9 @@
     </ScalarVariable>
     <ScalarVariable name="calib.k5" valueReference="309" description="Odd polynomial: quintic coefficient k5" causality="parameter" variability="tunable">
       <Real unit="N/m5" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="calib.P1_offset" valueReference="310" description="Zero offset of the P1 sensor (its reading above the true pressure), subtracted from every P1 sample; mechano calibrate --force measures it with the active chamber vented" causality="parameter" variability="tunable">
+      <Real unit="Pa" displayUnit="kPa" min="-20000" max="20000" start="0"/>
     </ScalarVariable>
     <ScalarVariable name="actuator.A_eff" valueReference="400" description="Effective piston area at y = 0: F_a = A_eff(y) (P1 - P2) (paper: pi d^2/4)" causality="parameter" variability="fixed">
       <Real unit="m2" displayUnit="mm2" min="0" start="0.0004908738521234052"/>

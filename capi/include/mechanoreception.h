@@ -152,6 +152,10 @@ typedef struct mech_calib_params {
    * Odd polynomial coefficient of y^5, N/m^5.
    */
   double k5;
+  /**
+   * Zero offset of the P1 sensor, Pa, subtracted from every P1 sample.
+   */
+  double P1_offset;
 } mech_calib_params;
 
 /**

@@ -110,6 +110,8 @@ pub struct mech_calib_params {
     pub k3: f64,
     /// Odd polynomial coefficient of y^5, N/m^5.
     pub k5: f64,
+    /// Zero offset of the P1 sensor, Pa, subtracted from every P1 sample.
+    pub P1_offset: f64,
 }
 
 /// Actuator constants (`actuator.*`).
@@ -509,7 +511,7 @@ params_conversions! {
     p_atm, gauge_inputs, p_min, p_max;
     bellows: mech_bellows_params = Bellows { d, t, N, D0, h0, E, mu },
     calib: mech_calib_params = Calib {
-        S, P0, tare_at_init, tau_th, S1, spring_model, k_a, k1, k3, k5,
+        S, P0, tare_at_init, tau_th, S1, spring_model, k_a, k1, k3, k5, P1_offset,
     },
     actuator: mech_actuator_params = Actuator { A_eff, dA_eff_dy },
     linkage: mech_linkage_params = Linkage {

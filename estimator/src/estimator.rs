@@ -42,6 +42,11 @@ use serde::{Deserialize, Serialize};
 /// is driven to y = 6 mm and beyond. 10 mm is a stroke every usable gripper reaches.
 pub const STROKE_CHECK: f64 = 0.010;
 
+/// Largest |calib.P1_offset| accepted, Pa: ten times the zero error of the
+/// sensors this gripper uses (XGZP6847-class, ±600 Pa); more is a wrong unit
+/// or a broken sensor, not an offset.
+pub const MAX_P1_OFFSET: f64 = 20e3;
+
 /// Prior standard deviation of the velocity filter's mean innovation, m,
 /// until its noise level is learnt ([`crate::observer::InnovationMonitor`]):
 /// 50 µm, above the 19 µm of displacement noise at 50 Pa.
@@ -91,6 +96,17 @@ pub struct Calib<T> {
     pub k3: T,
     /// Odd polynomial coefficient of y⁵, N/m⁵.
     pub k5: T,
+    /// Zero offset of the P1 sensor, Pa: what it reads above the true
+    /// pressure. Subtracted from every P1 sample before anything else.
+    ///
+    /// Why: F_a = A_eff (P1 − P2) (Eq. 25) turns a P1 offset into a constant
+    /// force that the observer reports as contact force (about 0.1 N per
+    /// kPa on the paper's gripper), a bias of a held grasp. P1 has a known
+    /// zero, atmospheric pressure with the active chamber vented, which the
+    /// force experiment records (`mechano calibrate --force`). P2's offset
+    /// has no such zero (the chamber is sealed) and is left alone: the tare
+    /// of P0 absorbs it for y.
+    pub P1_offset: T,
 }
 
 /// Actuator constants (`actuator.*`).
@@ -212,6 +228,7 @@ impl Default for Params<f64> {
                 k1: 2316.7,
                 k3: 0.0,
                 k5: 0.0,
+                P1_offset: 0.0,
             },
             actuator: Actuator {
                 A_eff: core::f64::consts::PI * bellows.d * bellows.d / 4.0,
@@ -256,6 +273,7 @@ impl Params<f64> {
                 k1: c(k.k1),
                 k3: c(k.k3),
                 k5: c(k.k5),
+                P1_offset: c(k.P1_offset),
             },
             actuator: Actuator {
                 A_eff: c(self.actuator.A_eff),
@@ -583,6 +601,14 @@ fn validate<T: Real>(p: &Params<T>) -> Result<(), ParamError> {
     finite("calib.k1", k.k1, "N/m")?;
     finite("calib.k3", k.k3, "N/m3")?;
     finite("calib.k5", k.k5, "N/m5")?;
+    if !(k.P1_offset.is_finite() && k.P1_offset.abs() <= c::<T>(MAX_P1_OFFSET)) {
+        return Err(err(
+            "calib.P1_offset",
+            k.P1_offset,
+            "Pa",
+            "must be a finite zero offset of at most 20 kPa in magnitude",
+        ));
+    }
     let stroke = c::<T>(STROKE_CHECK);
     match k.spring_model {
         SpringKind::Linear => {}
@@ -921,7 +947,7 @@ impl<T: Real> Estimator<T> {
     /// time between two readings. A non-positive or non-finite `elapsed`
     /// rejects the reading (with the supervision on) and leaves it untouched.
     pub fn check_readings(&mut self, input: &Input<T>, elapsed: T) -> Option<(T, T)> {
-        let raw1 = self.absolute(input.p1);
+        let raw1 = self.absolute(input.p1 - self.params.calib.P1_offset);
         let raw2 = self.absolute(input.p2);
         let f = self.params.faults;
         if !f.any() {

@@ -45,6 +45,7 @@ pub const EXPERIMENTS: &[&str] = &[
     "force",
     "area",
     "thermal",
+    "fingertip",
 ];
 
 /// The `[calibration]` record: when and from what the numbers were measured.
@@ -183,10 +184,10 @@ pub fn parse(text: &str, params: &mut Params<f64>) -> Result<Origin, String> {
     let doc: Table = toml::from_str(text).map_err(|e| format!("is not valid TOML: {e}"))?;
     if let Some(key) = doc
         .keys()
-        .find(|k| !["calib", "actuator", "calibration"].contains(&k.as_str()))
+        .find(|k| !["calib", "actuator", "linkage", "calibration"].contains(&k.as_str()))
     {
         return Err(format!(
-            "unknown key or table '{key}' (the tables read are [calibration], [calib] and [actuator])"
+            "unknown key or table '{key}' (the tables read are [calibration], [calib], [actuator] and [linkage])"
         ));
     }
     let origin = match doc.get("calibration") {
@@ -216,6 +217,7 @@ pub fn parse(text: &str, params: &mut Params<f64>) -> Result<Origin, String> {
             "k1" => c.k1 = checked(&name, number(&name, v)?)?,
             "k3" => c.k3 = checked(&name, number(&name, v)?)?,
             "k5" => c.k5 = checked(&name, number(&name, v)?)?,
+            "P1_offset" => c.P1_offset = checked(&name, number(&name, v)?)?,
             "tare_at_init" => match v {
                 Value::Boolean(b) => c.tare_at_init = *b,
                 other => return Err(format!("{name} = {other} must be true or false")),
@@ -231,7 +233,7 @@ pub fn parse(text: &str, params: &mut Params<f64>) -> Result<Origin, String> {
             },
             _ => {
                 return Err(format!(
-                    "unknown field {name} (known: S, P0, tare_at_init, tau_th, S1, spring_model, k_a, k1, k3, k5)"
+                    "unknown field {name} (known: S, P0, tare_at_init, tau_th, S1, spring_model, k_a, k1, k3, k5, P1_offset)"
                 ))
             }
         }
@@ -249,6 +251,22 @@ pub fn parse(text: &str, params: &mut Params<f64>) -> Result<Origin, String> {
             }
         }
         Some(other) => return Err(format!("actuator = {other} must be a table ([actuator])")),
+    }
+    // The linkage dimensions the fingertip experiment measures; the others
+    // keep the drawing's values (cli/src/kinematics.rs says why).
+    match doc.get("linkage") {
+        None => {}
+        Some(Value::Table(t)) => {
+            for (key, v) in t {
+                let name = format!("linkage.{key}");
+                match key.as_str() {
+                    "R" => p.linkage.R = checked(&name, number(&name, v)?)?,
+                    "y_C" => p.linkage.y_C = checked(&name, number(&name, v)?)?,
+                    _ => return Err(format!("unknown field {name} (known: R, y_C)")),
+                }
+            }
+        }
+        Some(other) => return Err(format!("linkage = {other} must be a table ([linkage])")),
     }
     Estimator::new(p).map_err(|e| format!("the calibration is refused: {e}"))?;
     *params = p;
@@ -295,10 +313,15 @@ pub fn to_toml(params: &Params<f64>, origin: &Provenance, comment: &[String]) ->
     let _ = writeln!(s, "k1 = {:?}           # N/m", calib.k1);
     let _ = writeln!(s, "k3 = {:?}           # N/m^3", calib.k3);
     let _ = writeln!(s, "k5 = {:?}           # N/m^5", calib.k5);
+    let _ = writeln!(s, "P1_offset = {:?}    # Pa: the P1 sensor's zero offset", calib.P1_offset);
     let _ = writeln!(s);
     let _ = writeln!(s, "[actuator]");
     let _ = writeln!(s, "A_eff = {:?}        # m^2 at y = 0", params.actuator.A_eff);
     let _ = writeln!(s, "dA_eff_dy = {:?}    # m^2/m: A_eff(y) = A_eff + dA_eff_dy y", params.actuator.dA_eff_dy);
+    let _ = writeln!(s);
+    let _ = writeln!(s, "[linkage]");
+    let _ = writeln!(s, "R = {:?}            # m: crank radius |CB|", params.linkage.R);
+    let _ = writeln!(s, "y_C = {:?}          # m: height of the crank pivot C", params.linkage.y_C);
     s
 }
 

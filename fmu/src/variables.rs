@@ -134,6 +134,7 @@ pub static VARIABLES: &[V] = &[
     param!(307, Tunable, calib.k1).units("N/m", "N/mm").describe("Odd polynomial: linear coefficient k1"),
     param!(308, Tunable, calib.k3).unit("N/m3").describe("Odd polynomial: cubic coefficient k3"),
     param!(309, Tunable, calib.k5).unit("N/m5").describe("Odd polynomial: quintic coefficient k5"),
+    param!(310, Tunable, calib.P1_offset).units("Pa", "kPa").min(-20e3).max(20e3).describe("Zero offset of the P1 sensor (its reading above the true pressure), subtracted from every P1 sample; mechano calibrate --force measures it with the active chamber vented"),
     // ---- actuator ----
     param!(400, Fixed, actuator.A_eff).units("m2", "mm2").min(0.0).describe("Effective piston area at y = 0: F_a = A_eff(y) (P1 - P2) (paper: pi d^2/4)"),
     param!(401, Fixed, actuator.dA_eff_dy).units("m2/m", "mm2/mm").describe("Change of the piston area with extension: A_eff(y) = A_eff + dA_eff_dy y (0: the paper's constant area)"),
