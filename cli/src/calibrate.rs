@@ -1,6 +1,7 @@
 //! `mechano calibrate`: fits, report, plots, calibration file.
 use crate::area;
 use crate::data::{self, Quantity};
+use crate::kinematics;
 use crate::plot;
 use crate::Failure;
 use clap::builder::TypedValueParser;
@@ -27,7 +28,7 @@ pub const MIN_R: f64 = 0.9;
 #[command(
     after_help = crate::EXIT_CODES,
     group(ArgGroup::new("experiments").required(true).multiple(true)
-        .args(["displacement", "displacement_active", "force", "area", "thermal"]))
+        .args(["displacement", "displacement_active", "force", "area", "thermal", "fingertip"]))
 )]
 pub struct Options {
     /// Displacement experiment (Fig. 11), passive chamber: CSV `P2 [kPa_g], y [mm]`
@@ -57,6 +58,14 @@ pub struct Options {
     /// `t [s], P2 [kPa_g]`. Gives tau_th. Default: not measured (tau_th = 1 s).
     #[arg(long, value_name = "FILE", value_parser = readable_file)]
     pub thermal: Option<PathBuf>,
+    /// Fingertip experiment: during the displacement experiment's staircase, a dial
+    /// indicator (or laser distance sensor) on the right fingertip reads its position
+    /// along x (outwards positive, any zero): CSV `y [mm], x_f [mm]`. Gives the
+    /// linkage's crank radius R and pivot height y_C (Eq. A7), which set how the
+    /// slider's force reaches the fingertips. Default: not measured (the drawing's
+    /// R = 20 mm, y_C = 22.361 mm).
+    #[arg(long, value_name = "FILE", value_parser = readable_file)]
+    pub fingertip: Option<PathBuf>,
     /// The calibration file to write (TOML); its folder is created if it does
     /// not exist.
     #[arg(long, value_name = "FILE", default_value = "calibration.toml", value_parser = output_file)]
@@ -315,6 +324,71 @@ fn fit_all(o: &Options, plot_dir: &Path) -> Result<(), String> {
         None => None,
     };
 
+    // The P1 sensor's zero: in the raw force file the active chamber is
+    // vented, so at rest P1 is atmospheric and its reading's excess over
+    // --p-atm is the offset (calib.P1_offset).
+    if let Some((file, d)) = &force {
+        if d.raw {
+            let rows = &d.table.rows[..d.rest];
+            let offset = rows.iter().map(|r| r[2]).sum::<f64>() / rows.len() as f64 - o.p_atm;
+            if !(offset.abs() <= estimator::estimator::MAX_P1_OFFSET) {
+                return Err(format!(
+                    "{}: P1 reads {:.3} kPa (gauge) with the active chamber vented at rest; a zero offset is at most {:.0} kPa: is the exhaust open, and is --p-atm right?",
+                    file.display(),
+                    offset * 1e-3,
+                    estimator::estimator::MAX_P1_OFFSET * 1e-3
+                ));
+            }
+            params.calib.P1_offset = offset;
+            report.lines.push(format!(
+                "force: P1 zero offset = {:+.4} kPa (mean P1 over the {} vented rows at rest, less --p-atm)",
+                offset * 1e-3,
+                rows.len()
+            ));
+        }
+    }
+
+    if let Some(file) = &o.fingertip {
+        let table = data::read(file, [("y", Quantity::Length), ("x_f", Quantity::Length)], o.p_atm)?;
+        let rows = table.pairs();
+        let fit = kinematics::fit(&rows, &defaults.linkage).map_err(|e| sample_error(file, &table, &e))?;
+        check_quality(file, "fingertip", &fit.quality)?;
+        params.linkage.R = fit.R;
+        params.linkage.y_C = fit.y_C;
+        report.lines.push(format!(
+            "fingertip: R = {:.4} ± {:.4} mm ({:+.2} %), y_C = {:.4} ± {:.4} mm ({:+.2} %) against the drawing's {:.3} and {:.3} mm; {}",
+            fit.R * 1e3,
+            fit.R_se * 1e3,
+            (fit.R / defaults.linkage.R - 1.0) * 100.0,
+            fit.y_C * 1e3,
+            fit.y_C_se * 1e3,
+            (fit.y_C / defaults.linkage.y_C - 1.0) * 100.0,
+            defaults.linkage.R * 1e3,
+            defaults.linkage.y_C * 1e3,
+            quality_text(&fit.quality, "mm", 1e3)
+        ));
+        let got = estimator::kinematics::Linkage { R: fit.R, y_C: fit.y_C, ..defaults.linkage };
+        let fixed = got.fixed_angles();
+        let (lo, hi) = bounds(rows.iter().map(|r| r.0));
+        plots.push(PlotJob {
+            file: plot_dir.join("calibration_fingertip.png"),
+            title: format!(
+                "fingertip (Eq. A7): R = {:.3} mm, y_C = {:.3} mm, R = {:.5}",
+                fit.R * 1e3,
+                fit.y_C * 1e3,
+                fit.quality.r
+            ),
+            x_label: "y [mm]".into(),
+            y_label: "x_f (indicator) [mm]".into(),
+            points: rows.iter().map(|&(y, x)| (y * 1e3, x * 1e3)).collect(),
+            fit: line(lo, hi, |y| got.point_of_y(&fixed, y).map(|p| p.x_f(&got) + fit.offset).unwrap_or(f64::NAN))
+                .into_iter()
+                .filter(|p| p.1.is_finite())
+                .map(|(y, x)| (y * 1e3, x * 1e3))
+                .collect(),
+        });
+    }
+
     // The force and area fits need each other, weakly: the raw force file
     // turns pressures into force with A_eff, and the area fit corrects the
     // slider's small give under load with the bellows' force law. A few
@@ -493,6 +567,7 @@ fn fit_all(o: &Options, plot_dir: &Path) -> Result<(), String> {
         ("force", o.force.is_some()),
         ("area", o.area.is_some()),
         ("thermal", o.thermal.is_some()),
+        ("fingertip", o.fingertip.is_some()),
     ]
     .into_iter()
     .filter(|e| e.1)

@@ -7,7 +7,10 @@
 //! - the force–displacement experiment of Fig. 10 gives k_a and the odd
 //!   polynomial restoring force inside the working stroke;
 //! - the area experiment (slider held, P1 stepped) gives A_eff of Eq. 25;
-//! - a sealed-chamber step response gives τ_th (ERRATA 6).
+//! - a sealed-chamber step response gives τ_th (ERRATA 6);
+//! - a dial indicator on the fingertip during the displacement experiment
+//!   gives the linkage's R and y_C (Eq. A7), and the force experiment's
+//!   vented rest gives the P1 sensor's zero offset.
 //!
 //! Every file is read and every fit checked before anything is written, so a
 //! bad file leaves no half-written calibration behind.
@@ -22,6 +25,7 @@ use std::process::ExitCode;
 mod area;
 mod calibrate;
 mod data;
+mod kinematics;
 mod plot;
 
 /// The crate version and, when built from a git checkout, the commit.

@@ -29,6 +29,7 @@ const CALIBRATE_OPTIONS: &[(&str, &str)] = &[
     ("--force", "y [mm], F [N]"),
     ("--area", "y [mm], P1 [kPa_g], P2 [kPa_g], F [N]"),
     ("--thermal", "t [s], P2 [kPa_g]"),
+    ("--fingertip", "y [mm], x_f [mm]"),
     ("--out", "[default: calibration.toml]"),
     ("--plot-dir", "Default: the folder of --out"),
     ("--p-atm", "[default: 101325]"),
@@ -189,7 +190,7 @@ fn the_readmes_command_lines_parse() {
         let d = tmp("readme");
         // Every file the command reads exists (empty: bad data, not bad usage).
         for w in args.windows(2) {
-            if ["--displacement", "--displacement-active", "--force", "--area", "--thermal"].contains(&w[0].as_str()) {
+            if ["--displacement", "--displacement-active", "--force", "--area", "--thermal", "--fingertip"].contains(&w[0].as_str()) {
                 std::fs::write(d.join(&w[1]), "").unwrap();
             }
         }
@@ -197,4 +198,44 @@ fn the_readmes_command_lines_parse() {
         let (code, _, err) = run(&argv, &d);
         assert_ne!(code, 2, "the README's `mechano {}` does not parse: {err}", args.join(" "));
     }
+}
+
+/// The linkage's x_f(y) of the drawing with R and y_C changed, from the
+/// estimator's own A7 (the fit's model): the tool must give them back.
+fn fingertip_csv(r_scale: f64, yc_scale: f64, zero: f64) -> String {
+    let nominal = estimator::Params::<f64>::default().linkage;
+    let l = estimator::kinematics::Linkage { R: nominal.R * r_scale, y_C: nominal.y_C * yc_scale, ..nominal };
+    let fixed = l.fixed_angles();
+    let mut s = String::from("y [mm],x_f [mm]\n");
+    for k in -8..=9 {
+        let y = k as f64 * 1e-3;
+        let x = l.point_of_y(&fixed, y).unwrap().x_f(&l) - zero;
+        s += &format!("{},{:.6}\n", y * 1e3, x * 1e3);
+    }
+    s
+}
+
+#[test]
+fn the_fingertip_file_gives_the_linkage_in_the_calibration() {
+    let d = tmp("fingertip");
+    std::fs::write(d.join("fingertip.csv"), fingertip_csv(1.005, 0.996, 0.0123)).unwrap();
+    let (code, out, err) = run(&["calibrate", "--fingertip", "fingertip.csv", "--out", "cal.toml"], &d);
+    assert_eq!(code, 0, "{err}");
+    assert!(out.contains("fingertip: R = 20.1000") && out.contains("(+0.50 %)"), "{out}");
+    assert!(d.join("calibration_fingertip.png").exists());
+    let text = std::fs::read_to_string(d.join("cal.toml")).unwrap();
+    let mut p = estimator::Params::<f64>::default();
+    mechanoreception::calibration_file::parse(&text, &mut p).unwrap();
+    assert!((p.linkage.R / 0.0201 - 1.0).abs() < 1e-6, "{text}");
+    assert!((p.linkage.y_C / (0.022360679774997897 * 0.996) - 1.0).abs() < 1e-6, "{text}");
+    assert!(text.contains("experiments = [\"fingertip\"]"), "{text}");
+
+    // A file in the wrong units (metres written as millimetres) is refused,
+    // naming what to check, and nothing is written.
+    let bad = fingertip_csv(1.0, 1.0, 0.0).replace("x_f [mm]", "x_f [m]");
+    std::fs::write(d.join("bad.csv"), bad).unwrap();
+    let (code, _, err) = run(&["calibrate", "--fingertip", "bad.csv", "--out", "bad.toml"], &d);
+    assert_eq!(code, 1, "{err}");
+    assert!(err.contains("bad.csv") && (err.contains("from the drawing") || err.contains("beyond the reach")), "{err}");
+    assert!(!d.join("bad.toml").exists());
 }
