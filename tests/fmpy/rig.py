@@ -55,14 +55,22 @@ def sealed(rig_y: float) -> dict:
             "object_present": False, "F_push": 0.0}
 
 
+#: The dial indicator on the fingertip: 0.01 mm divisions, read to the
+#: nearest one.
+INDICATOR_DIVISION = 0.01 * MM
+
+
 def displacement_experiment(params: dict | None, out: pathlib.Path, hold: float = 4.0,
-                            levels_mm=tuple(range(-8, 10))) -> tuple[pathlib.Path, pathlib.Path]:
+                            levels_mm=tuple(range(-8, 10))) -> tuple[pathlib.Path, pathlib.Path, pathlib.Path]:
     """Fig. 11: a staircase of imposed displacements with both chambers
     sealed; the last second of each hold (the gas back at wall temperature)
-    gives (P2, y) for S and P0 and (P1, y) for S1."""
+    gives (P2, y) for S and P0 and (P1, y) for S1. A dial indicator on the
+    right fingertip, zeroed at rest before the staircase, is read once at
+    the end of each hold: (y, x_f) for the linkage's R and y_C."""
     levels = [x * MM for x in levels_mm]
     dt = 0.01
-    r = run_plant(lambda t: sealed(levels[min(int(t // hold), len(levels) - 1)]), hold * len(levels), dt, params)
+    r = run_plant(lambda t: sealed(levels[min(int(t // hold), len(levels) - 1)]), hold * len(levels), dt, params,
+                  outputs=("P1", "P2", "true_y", "true_x_f"))
     keep = (r["t"] % hold) > hold - 1.0
     p2 = out / "displacement_passive.csv"
     p1 = out / "displacement_active.csv"
@@ -70,7 +78,15 @@ def displacement_experiment(params: dict | None, out: pathlib.Path, hold: float 
                header="P2 [kPa_g],y [mm]", comments="", fmt="%.6f")
     np.savetxt(p1, np.column_stack([r["P1"][keep] / 1e3, r["true_y"][keep] / MM]), delimiter=",",
                header="P1 [kPa_g],y [mm]", comments="", fmt="%.6f")
-    return p2, p1
+    # One reading per hold, at its end; the indicator's zero is the
+    # fingertip at rest before the first step (any zero would do).
+    ends = np.searchsorted(r["t"], hold * np.arange(1, len(levels) + 1) - dt / 2)
+    zero = r["true_x_f"][0]
+    reading = np.round((r["true_x_f"][ends] - zero) / INDICATOR_DIVISION) * INDICATOR_DIVISION
+    tip = out / "fingertip.csv"
+    np.savetxt(tip, np.column_stack([r["true_y"][ends] / MM, reading / MM]), delimiter=",",
+               header="y [mm],x_f [mm]", comments="", fmt="%.6f")
+    return p2, p1, tip
 
 
 def force_experiment(params: dict | None, out: pathlib.Path, amplitude: float = 9 * MM,
@@ -176,8 +192,8 @@ def record(params: dict | None, out: pathlib.Path) -> dict:
     """Every experiment of the README's calibration table on the plant,
     written into ``out`` under the README's file names."""
     out.mkdir(parents=True, exist_ok=True)
-    d2, d1 = displacement_experiment(params, out)
-    made = {"passive.csv": d2, "active.csv": d1, "force.csv": force_experiment(params, out),
+    d2, d1, tip = displacement_experiment(params, out)
+    made = {"passive.csv": d2, "active.csv": d1, "fingertip.csv": tip, "force.csv": force_experiment(params, out),
             "area.csv": area_experiment(params, out), "step.csv": thermal_experiment(params, out)}
     files = {}
     for name, path in made.items():
@@ -196,7 +212,7 @@ def tool(name: str) -> str:
 
 
 def calibrate(params: dict | None, out: pathlib.Path, area: bool = True,
-              files: dict | None = None) -> tuple[pathlib.Path, str]:
+              files: dict | None = None, fingertip: bool = True) -> tuple[pathlib.Path, str]:
     """Runs the four experiments (or takes ``files`` of :func:`record`) and
     ``mechano calibrate``; returns the calibration file and the tool's
     report. ``area=False`` leaves the area experiment out, as the
@@ -207,6 +223,7 @@ def calibrate(params: dict | None, out: pathlib.Path, area: bool = True,
     res = subprocess.run([tool("mechano"), "calibrate", "--displacement", str(files["passive.csv"]),
                           "--displacement-active", str(files["active.csv"]), "--force", str(files["force.csv"]),
                           *(["--area", str(files["area.csv"])] if area else []), "--thermal", str(files["step.csv"]),
+                          *(["--fingertip", str(files["fingertip.csv"])] if fingertip and "fingertip.csv" in files else []),
                           "--tare-at-init", "false", "--out", str(cal), "--plot-dir", str(out)],
                          capture_output=True, text=True)
     if res.returncode != 0:
@@ -222,6 +239,12 @@ def bake(calibration: pathlib.Path, out: pathlib.Path) -> pathlib.Path:
     if res.returncode != 0:
         raise RuntimeError(f"fmu-build failed: {res.stderr}")
     return out / "Mechanoreception.fmu"
+
+
+def read_linkage(path: pathlib.Path) -> dict:
+    """The [linkage] table (the fingertip experiment's R and y_C)."""
+    import tomllib
+    return tomllib.loads(path.read_text()).get("linkage", {})
 
 
 def read_calibration(path: pathlib.Path) -> dict:

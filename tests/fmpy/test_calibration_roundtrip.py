@@ -16,6 +16,7 @@ import pytest
 import metrics as M
 import rig
 import suite
+import cosim
 from cosim import ESTIMATOR_FMU
 from profiles import LEGACY_PLANT
 
@@ -104,7 +105,8 @@ def test_the_area_experiment_finds_the_odd_grippers_piston_area(baked):
         assert abs(fitted / true_area - 1) < 0.01, (y_mm, fitted, true_area, report)
     # At y = 0 the line gives the plant's bellows.A_eff (the area at y = 0).
     assert abs(cal["A_eff"] / ODD_GRIPPER["bellows.A_eff"] - 1) < 0.01, report
-    assert cal["origin"]["experiments"] == ["displacement", "displacement-active", "force", "area", "thermal"]
+    assert cal["origin"]["experiments"] == ["displacement", "displacement-active", "force", "area", "thermal",
+                                            "fingertip"]
 
 
 def test_the_area_removes_the_force_bias_of_a_held_grasp(baked, baked_without_area, baked_legacy_without_area):
@@ -127,6 +129,63 @@ def test_the_area_removes_the_force_bias_of_a_held_grasp(baked, baked_without_ar
     assert abs(baked_without_area[1]["A_eff"] / ODD_GRIPPER["bellows.A_eff"] - 1) > 0.03  # the built-in area
     assert abs(after["F"]["mean"]) <= 0.1, figures  # issue 16's bar
     assert abs(before_legacy["F"]["mean"]) > 0.15, figures  # the bias the issue saw
+
+
+#: A unit whose linkage is a few tenths of a millimetre off the drawing and
+#: whose P1 sensor reads 350 Pa low (within the XGZP6847's +-600 Pa), on top
+#: of the odd gripper.
+BENT_GRIPPER = {**ODD_GRIPPER, "linkage.R": 0.02 * 1.008, "linkage.y_C": 0.022360679774997897 * 0.994,
+                "sensor.offset1": -350.0}
+
+
+@pytest.fixture(scope="module")
+def bent(tmp_path_factory):
+    """The bent gripper calibrated with and without the fingertip experiment
+    (the same recorded files)."""
+    work = tmp_path_factory.mktemp("bent")
+    files = rig.record(BENT_GRIPPER, work / "rig")
+    out = {}
+    for name, tip in (("with", True), ("without", False)):
+        cal, report = rig.calibrate(BENT_GRIPPER, work / name, files=files, fingertip=tip)
+        out[name] = (rig.bake(cal, work / name / "fmu"), rig.read_linkage(cal), rig.read_calibration(cal), report)
+    return out
+
+
+def test_the_fingertip_experiment_finds_the_linkage(bent):
+    """R and y_C against the plant's. The bar, 0.2 %, is what the held force
+    can afford: F_e scales with the transmission dx_f/dy, and 0.2 % of a
+    4 N grasp is 0.008 N, a tenth of issue 16's 0.1 N. (The indicator's
+    0.01 mm divisions alone give standard errors near 0.02 %.)"""
+    _, linkage, cal, report = bent["with"]
+    assert abs(linkage["R"] / BENT_GRIPPER["linkage.R"] - 1) < 0.002, report
+    assert abs(linkage["y_C"] / BENT_GRIPPER["linkage.y_C"] - 1) < 0.002, report
+    assert "fingertip: R = " in report and "calibration_fingertip.png" in report, report
+    # Without the experiment the file keeps the drawing's values.
+    _, drawing, _, _ = bent["without"]
+    assert drawing["R"] == 0.02 and math.isclose(drawing["y_C"], math.sqrt(0.03**2 - 0.02**2), rel_tol=1e-15)
+
+
+def test_the_force_experiment_finds_the_P1_zero(bent):
+    """The P1 offset against the plant's sensor.offset1. The bar, 50 Pa, is
+    0.005 N of F_e (A_eff / 2 per finger, ~0.1 N per kPa): the mean over
+    the rest rows beats the sensor's noise and 12-bit steps by far."""
+    _, _, cal, report = bent["with"]
+    assert abs(cal["P1_offset"] - BENT_GRIPPER["sensor.offset1"]) < 50.0, report
+
+
+def test_geometry_and_P1_zero_remove_the_held_bias(bent):
+    """Issue 16's bar, |mean F_e error| <= 0.1 N while the spring is held
+    (whole run, metrics.whole_run's F_bias), on the bent gripper. Measured
+    on 2026-12-15: without the fingertip experiment (but with the P1 zero)
+    the bias is printed below for the record."""
+    sc = suite.BY_NAME["spring_force"].make()
+    bias = {}
+    for name in ("with", "without"):
+        r = cosim.cosimulate(sc, estimator_fmu=bent[name][0], plant_params=BENT_GRIPPER)
+        bias[name] = M.whole_run(r, half_width=sc.half_width)["F_bias"]
+    print("held F_e bias with / without the fingertip experiment:", bias)
+    assert abs(bias["with"]) <= 0.1, bias
+    assert abs(bias["with"]) < abs(bias["without"]), bias
 
 
 def bars(fmu) -> dict:
@@ -220,8 +279,8 @@ def test_a_calibrated_fmu_says_when_and_from_what(baked, baked_without_area, tmp
     logs = instantiate_logs(baked[0], tmp_path / "full")
     assert not [m for m in logs.messages if m.status >= FMI2_WARNING], logs.texts()
     date = baked[1]["origin"]["date"]
-    note = logs.find(f"calibrated on {date} from displacement, active-chamber displacement, force, area "
-                     "and thermal data", status=FMI2_OK)
+    note = logs.find(f"calibrated on {date} from displacement, active-chamber displacement, force, area, "
+                     "thermal and fingertip data", status=FMI2_OK)
     assert note is not None, logs.texts()
     # Without the area experiment: one warning naming what keeps its default.
     logs = instantiate_logs(baked_without_area[0], tmp_path / "partial", logging_on=False)

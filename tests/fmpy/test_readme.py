@@ -54,11 +54,12 @@ def test_the_readmes_calibration_commands_run_as_written(tmp_path):
     out = subprocess.run(["bash", "-c", script], capture_output=True, text=True, timeout=900)
     assert out.returncode == 0, out.stdout + out.stderr
     cal = tomllib.loads((data / "calibration.toml").read_text())
-    assert cal["calibration"]["experiments"] == ["displacement", "displacement-active", "force", "area", "thermal"]
+    assert cal["calibration"]["experiments"] == ["displacement", "displacement-active", "force", "area", "thermal",
+                                                 "fingertip"]
     pngs = sorted(p.name for p in (data / "calib_plots").glob("*.png"))
     assert pngs == sorted(f"calibration_{k}.png" for k in
-                          ("displacement", "displacement_active", "force", "area", "thermal")), pngs
+                          ("displacement", "displacement_active", "force", "area", "thermal", "fingertip")), pngs
     assert (data / "fmu" / "Mechanoreception.fmu").is_file(), out.stdout
     # Every fit's quality is reported as the README describes it.
-    for what in ("displacement:", "force:", "area: A_eff", "thermal:"):
+    for what in ("displacement:", "force:", "area: A_eff", "thermal:", "fingertip: R = ", "force: P1 zero offset"):
         assert what in out.stdout and "R = " in out.stdout, out.stdout
