@@ -456,13 +456,12 @@ impl CField<SpringKind> for i32 {
             MECH_SPRING_LINEAR => Ok(SpringKind::Linear),
             MECH_SPRING_ANALYTIC => Ok(SpringKind::Analytic),
             MECH_SPRING_ODD_POLYNOMIAL => Ok(SpringKind::OddPolynomial),
-            other => Err(ParamError {
-                name: "calib.spring_model",
-                value: other as f64,
-                requirement: "must be 0 (linear), 1 (analytic) or 2 (odd polynomial)",
-                other: f64::NAN,
-                unit: "",
-            }),
+            other => Err(ParamError::new(
+                "calib.spring_model",
+                other as f64,
+                "",
+                "must be 0 (linear), 1 (analytic) or 2 (odd polynomial)",
+            )),
         }
     }
     fn from_rust(r: SpringKind) -> Self {
@@ -474,15 +473,19 @@ impl CField<SpringKind> for i32 {
     }
 }
 
-/// [`params_from_c`] and [`params_to_c`] from one list of the fields: the
-/// top-level ones, then each group as `field: C struct = Rust struct { .. }`.
-/// Both functions destructure without `..` and build struct literals, so a
-/// field added to `Params` or to `mech_params` breaks the build until this list
-/// (and so both structs) agree.
+/// [`params_from_c`] and [`params_to_c`] from the parameter schema
+/// (`estimator::for_each_param!`): its top-level rows, then each group with
+/// its Rust struct and the `mech_*_params` struct that mirrors it. The C
+/// structs stay written out above so that cbindgen, which does not expand
+/// macros, can see them; both functions destructure them without `..` and
+/// build struct literals, so a parameter added to the schema breaks the build
+/// until its C field exists (and a C field with no row does too).
 macro_rules! params_conversions {
-    (
-        $($top:ident),* ;
-        $($group:ident: $cty:ident = $rty:ident { $($f:ident),* $(,)? }),* $(,)?
+    (()
+        top { $($top:ident : $tk:ident = $td:expr ;
+            $tvr:literal, $tvar:ident, $tu:literal, $tdu:literal, $tr:tt, $teq:literal, $tdesc:literal ;)* }
+        $($group:ident : $rty:ident = $cty:ident { $($f:ident : $k:ident = $d:expr ;
+            $vr:literal, $var:ident, $u:literal, $du:literal, $r:tt, $eq:literal, $desc:literal ;)* })*
     ) => {
         /// The Rust parameters of a C struct. Only `calib.spring_model` can be
         /// refused here (an integer from C must not become an invalid Rust
@@ -505,31 +508,7 @@ macro_rules! params_conversions {
         }
     };
 }
-params_conversions! {
-    p_atm, gauge_inputs, p_min, p_max;
-    bellows: mech_bellows_params = Bellows { d, t, N, D0, h0, E, mu },
-    calib: mech_calib_params = Calib {
-        S, P0, tare_at_init, tau_th, S1, spring_model, k_a, k1, k3, k5,
-    },
-    actuator: mech_actuator_params = Actuator { A_eff, dA_eff_dy },
-    linkage: mech_linkage_params = Linkage {
-        L, R, l, y_C, theta_0, beta_0, x_tip, y_E, r_c2, r_c3, r_c4, s, h,
-        m1, m2, m3, m4, m5, I2, I3, I4,
-    },
-    observer: mech_observer_params = ObserverParams {
-        K_O, dt, omega_v, omega_max, K_max, n_sigma, sigma_model,
-    },
-    detect: mech_detect_params = DetectParams {
-        mu_cd, hysteresis, debounce, mu_cld, tau_fdot, loss_arm, min_travel, forgetting,
-    },
-    passive: mech_passive_params = PassiveParams {
-        leak_threshold, leak_time, noise_p1, noise_p2, settle_time,
-    },
-    stop: mech_stop_params = StopParams { y_min, y_max, band, hold },
-    faults: mech_fault_params = FaultParams {
-        stuck_readings, max_rate_p1, max_rate_p2, step_time,
-    },
-}
+estimator::for_each_param!(params_conversions);
 
 /// A scalar the C API instantiates the estimator in. The tag sits in front
 /// of the estimator in the caller's memory, so that memory that was never

@@ -61,6 +61,9 @@ fn remainder<T: Real>(x: T) -> T {
 }
 
 /// Geometry and material of one bellows (paper Table 1), SI units.
+///
+/// Defaults ([`crate::schema`]): The paper's LDPE bellows: d = 25 mm, t = 0.5 mm, N = 5, D0 = 32 mm,
+/// h0 = 6 mm, E = 172 MPa, mu = 0.439.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 #[allow(non_snake_case)]
 pub struct Bellows<T> {
@@ -78,37 +81,6 @@ pub struct Bellows<T> {
     pub E: T,
     /// Poisson's ratio mu.
     pub mu: T,
-}
-
-impl Default for Bellows<f64> {
-    /// The paper's LDPE bellows: d = 25 mm, t = 0.5 mm, N = 5, D0 = 32 mm,
-    /// h0 = 6 mm, E = 172 MPa, mu = 0.439.
-    fn default() -> Self {
-        Bellows {
-            d: 0.025,
-            t: 0.0005,
-            N: 5.0,
-            D0: 0.032,
-            h0: 0.006,
-            E: 172e6,
-            mu: 0.439,
-        }
-    }
-}
-
-impl Bellows<f64> {
-    /// The same bellows in another scalar.
-    pub fn cast<T: Real>(&self) -> Bellows<T> {
-        Bellows {
-            d: c(self.d),
-            t: c(self.t),
-            N: c(self.N),
-            D0: c(self.D0),
-            h0: c(self.h0),
-            E: c(self.E),
-            mu: c(self.mu),
-        }
-    }
 }
 
 impl<T: Real> Bellows<T> {

@@ -65,37 +65,6 @@ pub struct DetectParams<T> {
     pub forgetting: T,
 }
 
-impl Default for DetectParams<f64> {
-    fn default() -> Self {
-        DetectParams {
-            mu_cd: 1.0,
-            hysteresis: 0.3,
-            debounce: 0.002,
-            mu_cld: -50.0,
-            tau_fdot: 0.01,
-            loss_arm: 0.05,
-            min_travel: 0.5e-3,
-            forgetting: 1.0,
-        }
-    }
-}
-
-impl DetectParams<f64> {
-    /// The same thresholds in another scalar.
-    pub fn cast<T: Real>(&self) -> DetectParams<T> {
-        DetectParams {
-            mu_cd: c(self.mu_cd),
-            hysteresis: c(self.hysteresis),
-            debounce: c(self.debounce),
-            mu_cld: c(self.mu_cld),
-            tau_fdot: c(self.tau_fdot),
-            loss_arm: c(self.loss_arm),
-            min_travel: c(self.min_travel),
-            forgetting: c(self.forgetting),
-        }
-    }
-}
-
 /// What changed at a sample.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum ContactEvent {

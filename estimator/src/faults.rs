@@ -86,17 +86,6 @@ pub struct FaultParams<T> {
     pub step_time: T,
 }
 
-impl Default for FaultParams<f64> {
-    fn default() -> Self {
-        FaultParams {
-            stuck_readings: 0.0,
-            max_rate_p1: 0.0,
-            max_rate_p2: 0.0,
-            step_time: 0.0,
-        }
-    }
-}
-
 impl FaultParams<f64> {
     /// The recommended thresholds for the simulated gripper's sensors (see the type).
     pub fn recommended() -> Self {
@@ -108,15 +97,6 @@ impl FaultParams<f64> {
         }
     }
 
-    /// The same thresholds in another scalar.
-    pub fn cast<T: Real>(&self) -> FaultParams<T> {
-        FaultParams {
-            stuck_readings: c(self.stuck_readings),
-            max_rate_p1: c(self.max_rate_p1),
-            max_rate_p2: c(self.max_rate_p2),
-            step_time: c(self.step_time),
-        }
-    }
 }
 
 impl<T: Real> FaultParams<T> {

@@ -21,6 +21,25 @@ use crate::{c, Real};
 use serde::{Deserialize, Serialize};
 
 /// Geometry and mass properties of one side of the linkage (paper Table 2), SI.
+///
+/// Defaults ([`crate::schema`]): A plausible gripper (the paper gives no geometry): R = 20 mm, L = 30 mm,
+/// l = 50 mm, θ0 = 90°, y_C = √(L² − R²) so that y = 0 at θ = 90°.
+///
+/// Choices, all parameters (the paper's Table 2 names them without values):
+/// - x_tip = 40 mm, so the fingertip sits at x_f = 40 mm at rest;
+/// - y_E = y_C: E beside C, so the parallelogram C-D-F-E has a level coupler;
+/// - centres of mass at mid-link: r_c2 = L/2, r_c4 = l/2; the bell crank B-C-D
+///   (link 3) has most of its mass near the pivot, r_c3 = R/2 at β0 = 45°
+///   (between CD and CB);
+/// - the finger's centre of mass 20 mm outward of D and 10 mm towards the
+///   tip: s = −20 mm (A5 subtracts s), h = 10 mm;
+/// - masses (3D-printed PLA links, slider with bearings): m1 = 20 g,
+///   m2 = 5 g, m3 = 10 g, m4 = 5 g, m5 = 30 g;
+/// - slender-bar inertias m len²/12: I2 with L, I4 with l, and I3 with the
+///   bell crank's longest arm l.
+///
+/// Over the working stroke |y| ≤ 10 mm this gives θ ∈ [45.4°, 115.0°] and
+/// x_f ∈ [4.9, 61.1] mm, well inside the reach y ∈ (−27.6, 12.4) mm.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 #[allow(non_snake_case)]
 pub struct Linkage<T> {
@@ -290,84 +309,6 @@ impl<T: Real> Linkage<T> {
     /// ∂²x/∂θ² = −l sin(θ − θ0).
     pub fn d2x_dtheta2(&self, theta: T) -> T {
         -self.l * (theta - self.theta_0).sin()
-    }
-}
-
-impl Default for Linkage<f64> {
-    /// A plausible gripper (the paper gives no geometry): R = 20 mm, L = 30 mm,
-    /// l = 50 mm, θ0 = 90°, y_C = √(L² − R²) so that y = 0 at θ = 90°.
-    ///
-    /// Choices, all parameters (the paper's Table 2 names them without values):
-    /// - x_tip = 40 mm, so the fingertip sits at x_f = 40 mm at rest;
-    /// - y_E = y_C: E beside C, so the parallelogram C-D-F-E has a level coupler;
-    /// - centres of mass at mid-link: r_c2 = L/2, r_c4 = l/2; the bell crank B-C-D
-    ///   (link 3) has most of its mass near the pivot, r_c3 = R/2 at β0 = 45°
-    ///   (between CD and CB);
-    /// - the finger's centre of mass 20 mm outward of D and 10 mm towards the
-    ///   tip: s = −20 mm (A5 subtracts s), h = 10 mm;
-    /// - masses (3D-printed PLA links, slider with bearings): m1 = 20 g,
-    ///   m2 = 5 g, m3 = 10 g, m4 = 5 g, m5 = 30 g;
-    /// - slender-bar inertias m len²/12: I2 with L, I4 with l, and I3 with the
-    ///   bell crank's longest arm l.
-    ///
-    /// Over the working stroke |y| ≤ 10 mm this gives θ ∈ [45.4°, 115.0°] and
-    /// x_f ∈ [4.9, 61.1] mm, well inside the reach y ∈ (−27.6, 12.4) mm.
-    fn default() -> Self {
-        let (big_l, r, l) = (0.030, 0.020, 0.050);
-        let (m1, m2, m3, m4, m5) = (0.020, 0.005, 0.010, 0.005, 0.030);
-        let y_c = libm::sqrt((big_l - r) * (big_l + r));
-        Linkage {
-            L: big_l,
-            R: r,
-            l,
-            y_C: y_c,
-            theta_0: core::f64::consts::FRAC_PI_2,
-            beta_0: core::f64::consts::FRAC_PI_4,
-            x_tip: 0.040,
-            y_E: y_c,
-            r_c2: big_l / 2.0,
-            r_c3: r / 2.0,
-            r_c4: l / 2.0,
-            s: -0.020,
-            h: 0.010,
-            m1,
-            m2,
-            m3,
-            m4,
-            m5,
-            I2: m2 * big_l * big_l / 12.0,
-            I3: m3 * l * l / 12.0,
-            I4: m4 * l * l / 12.0,
-        }
-    }
-}
-
-impl Linkage<f64> {
-    /// The same linkage in another scalar.
-    pub fn cast<T: Real>(&self) -> Linkage<T> {
-        Linkage {
-            L: c(self.L),
-            R: c(self.R),
-            l: c(self.l),
-            y_C: c(self.y_C),
-            theta_0: c(self.theta_0),
-            beta_0: c(self.beta_0),
-            x_tip: c(self.x_tip),
-            y_E: c(self.y_E),
-            r_c2: c(self.r_c2),
-            r_c3: c(self.r_c3),
-            r_c4: c(self.r_c4),
-            s: c(self.s),
-            h: c(self.h),
-            m1: c(self.m1),
-            m2: c(self.m2),
-            m3: c(self.m3),
-            m4: c(self.m4),
-            m5: c(self.m5),
-            I2: c(self.I2),
-            I3: c(self.I3),
-            I4: c(self.I4),
-        }
     }
 }
 

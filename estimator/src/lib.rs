@@ -25,7 +25,13 @@
 //! - [`stop`]: the slider's end stops, whose force is not an object's;
 //! - [`faults`]: sensor supervision over time: stuck sensor, dropout, spike, offset step;
 //! - [`calibration`]: least-squares fits of S, P0, k_a, the odd polynomial and τ_th;
-//! - [`estimator`]: parameters, the validated [`Estimator`] and its `step`.
+//! - [`schema`]: every parameter declared once ([`for_each_param!`]);
+//! - [`params`]: the parameter types and what the schema generates for them;
+//! - [`validation`]: the schema's bounds, the rules between parameters, the state check;
+//! - [`state`]: [`Input`], [`Output`] and the [`EstimatorState`];
+//! - [`step`]: the validated [`Estimator`] and its `step`, a pipeline of named stages;
+//! - [`error`]: [`ParamError`];
+//! - [`estimator`]: all of the above under the module's old name.
 //!
 //! Units are SI throughout: Pa, m, N, rad, s, kg.
 #![cfg_attr(not(any(feature = "std", test)), no_std)]
@@ -35,14 +41,20 @@ pub mod bellows;
 pub mod calibration;
 pub mod detection;
 pub mod dynamics;
+pub mod error;
 pub mod estimator;
 pub mod faults;
 pub mod filter;
 pub mod gas;
 pub mod kinematics;
 pub mod observer;
+pub mod params;
 pub mod passive;
+pub mod schema;
+pub mod state;
+pub mod step;
 pub mod stop;
+pub mod validation;
 #[cfg(any(test, feature = "testing"))]
 #[doc(hidden)]
 pub mod testing;

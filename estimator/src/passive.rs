@@ -53,31 +53,6 @@ pub struct PassiveParams<T> {
     pub settle_time: T,
 }
 
-impl Default for PassiveParams<f64> {
-    fn default() -> Self {
-        PassiveParams {
-            leak_threshold: 1e-3,
-            leak_time: 0.5,
-            noise_p1: 50.0,
-            noise_p2: 50.0,
-            settle_time: 5.0,
-        }
-    }
-}
-
-impl PassiveParams<f64> {
-    /// The same constants in another scalar.
-    pub fn cast<T: Real>(&self) -> PassiveParams<T> {
-        PassiveParams {
-            leak_threshold: c(self.leak_threshold),
-            leak_time: c(self.leak_time),
-            noise_p1: c(self.noise_p1),
-            noise_p2: c(self.noise_p2),
-            settle_time: c(self.settle_time),
-        }
-    }
-}
-
 /// The inputs of one passive-mode sample, all absolute pressures in Pa.
 #[derive(Clone, Copy, Debug)]
 pub struct PassiveSample<T> {

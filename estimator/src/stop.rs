@@ -61,29 +61,6 @@ pub struct StopParams<T> {
     pub hold: T,
 }
 
-impl Default for StopParams<f64> {
-    fn default() -> Self {
-        StopParams {
-            y_min: -15e-3,
-            y_max: 10e-3,
-            band: 0.5e-3,
-            hold: 0.05,
-        }
-    }
-}
-
-impl StopParams<f64> {
-    /// The same limits in another scalar.
-    pub fn cast<T: Real>(&self) -> StopParams<T> {
-        StopParams {
-            y_min: c(self.y_min),
-            y_max: c(self.y_max),
-            band: c(self.band),
-            hold: c(self.hold),
-        }
-    }
-}
-
 /// Whether the slider is at a stop, with the hold-off after it left the band.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize, Default)]
 pub struct StopMonitor<T> {
