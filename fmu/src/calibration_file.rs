@@ -20,7 +20,10 @@
 //! ```
 //!
 //! Keys of `[calib]` are the `calib.*` parameter names, those of
-//! `[actuator]` the `actuator.*` ones; any subset may be given. Each value
+//! `[actuator]` the `actuator.*` ones ([`TABLES`]); any subset may be
+//! given. The reader takes the keys, their types and their bounds from the
+//! parameter schema (`estimator::params::SPECS`), so a parameter added to
+//! one of these groups is read without an edit here. Each value
 //! is checked against the variable table's bounds, then the whole parameter
 //! set is validated by building an estimator. A file that is present but
 //! wrong makes `fmi2Instantiate` fail with a message naming the field: a
@@ -30,12 +33,17 @@
 //! at instantiate whether it is calibrated, when, and from which
 //! experiments; an empty `experiments` list marks the built-in constants.
 use crate::variables::{spring_kind, VARIABLES};
+use estimator::params::{ParamKind, ParamValue, SPECS};
 use estimator::{Estimator, Params};
 use std::path::Path;
 use toml::{Table, Value};
 
 /// Name of the file in the resources folder.
 pub const FILE_NAME: &str = "calibration.toml";
+
+/// The parameter groups a calibration file holds, each as a TOML table
+/// (`[calib]` is required, `[actuator]` optional).
+pub const TABLES: &[&str] = &["calib", "actuator"];
 
 /// The experiments a calibration may come from, as `mechano calibrate`
 /// names them (its options without the dashes).
@@ -183,7 +191,7 @@ pub fn parse(text: &str, params: &mut Params<f64>) -> Result<Origin, String> {
     let doc: Table = toml::from_str(text).map_err(|e| format!("is not valid TOML: {e}"))?;
     if let Some(key) = doc
         .keys()
-        .find(|k| !["calib", "actuator", "calibration"].contains(&k.as_str()))
+        .find(|k| k.as_str() != "calibration" && !TABLES.contains(&k.as_str()))
     {
         return Err(format!(
             "unknown key or table '{key}' (the tables read are [calibration], [calib] and [actuator])"
@@ -204,50 +212,10 @@ pub fn parse(text: &str, params: &mut Params<f64>) -> Result<Origin, String> {
         None => return Err("has no [calib] table".into()),
     };
     let mut p = *params;
-    for (key, v) in calib {
-        let name = format!("calib.{key}");
-        let c = &mut p.calib;
-        match key.as_str() {
-            "S" => c.S = checked(&name, number(&name, v)?)?,
-            "P0" => c.P0 = checked(&name, number(&name, v)?)?,
-            "tau_th" => c.tau_th = checked(&name, number(&name, v)?)?,
-            "S1" => c.S1 = checked(&name, number(&name, v)?)?,
-            "k_a" => c.k_a = checked(&name, number(&name, v)?)?,
-            "k1" => c.k1 = checked(&name, number(&name, v)?)?,
-            "k3" => c.k3 = checked(&name, number(&name, v)?)?,
-            "k5" => c.k5 = checked(&name, number(&name, v)?)?,
-            "tare_at_init" => match v {
-                Value::Boolean(b) => c.tare_at_init = *b,
-                other => return Err(format!("{name} = {other} must be true or false")),
-            },
-            "spring_model" => match v {
-                Value::Integer(i) => {
-                    c.spring_model = i32::try_from(*i)
-                        .ok()
-                        .and_then(spring_kind)
-                        .ok_or_else(|| format!("{name} = {i} must be 0 (linear), 1 (analytic) or 2 (odd polynomial)"))?
-                }
-                other => return Err(format!("{name} = {other} must be the integer 0, 1 or 2")),
-            },
-            _ => {
-                return Err(format!(
-                    "unknown field {name} (known: S, P0, tare_at_init, tau_th, S1, spring_model, k_a, k1, k3, k5)"
-                ))
-            }
-        }
-    }
+    read_table("calib", calib, &mut p)?;
     match doc.get("actuator") {
         None => {}
-        Some(Value::Table(t)) => {
-            for (key, v) in t {
-                let name = format!("actuator.{key}");
-                match key.as_str() {
-                    "A_eff" => p.actuator.A_eff = checked(&name, number(&name, v)?)?,
-                    "dA_eff_dy" => p.actuator.dA_eff_dy = checked(&name, number(&name, v)?)?,
-                    _ => return Err(format!("unknown field {name} (known: A_eff, dA_eff_dy)")),
-                }
-            }
-        }
+        Some(Value::Table(t)) => read_table("actuator", t, &mut p)?,
         Some(other) => return Err(format!("actuator = {other} must be a table ([actuator])")),
     }
     Estimator::new(p).map_err(|e| format!("the calibration is refused: {e}"))?;
@@ -255,11 +223,49 @@ pub fn parse(text: &str, params: &mut Params<f64>) -> Result<Origin, String> {
     Ok(origin)
 }
 
+/// Applies the keys of `[table]` to `params`: each must be a parameter of
+/// group `table` in the schema, of its kind (number, flag or spring-model
+/// code), and a number within the variable table's bounds.
+fn read_table(table: &str, t: &Table, params: &mut Params<f64>) -> Result<(), String> {
+    for (key, v) in t {
+        let name = format!("{table}.{key}");
+        let Some(spec) = SPECS.iter().find(|s| s.group == table && s.field == key) else {
+            let known: Vec<&str> = SPECS
+                .iter()
+                .filter(|s| s.group == table)
+                .map(|s| s.field)
+                .collect();
+            return Err(format!("unknown field {name} (known: {})", known.join(", ")));
+        };
+        let value = match spec.kind {
+            ParamKind::Real => ParamValue::Real(checked(&name, number(&name, v)?)?),
+            ParamKind::Bool => match v {
+                Value::Boolean(b) => ParamValue::Bool(*b),
+                other => return Err(format!("{name} = {other} must be true or false")),
+            },
+            ParamKind::Spring => match v {
+                Value::Integer(i) => ParamValue::Spring(
+                    i32::try_from(*i).ok().and_then(spring_kind).ok_or_else(|| {
+                        format!("{name} = {i} must be 0 (linear), 1 (analytic) or 2 (odd polynomial)")
+                    })?,
+                ),
+                other => return Err(format!("{name} = {other} must be the integer 0, 1 or 2")),
+            },
+        };
+        // The name and the kind come from the same row, so `set` accepts them.
+        let accepted = params.set(spec.name, value);
+        debug_assert!(accepted, "{name}");
+    }
+    Ok(())
+}
+
 /// Writes the calibrated parameters of `params` in the format [`parse`]
 /// reads (every field, SI units), after `comment` lines prefixed with `# `
 /// and the `[calibration]` record `origin`. The calibration tool and the
 /// packaging step's default file both come from here, so writer and reader
-/// cannot disagree.
+/// cannot disagree. The layout (aligned comments with notes) is written out
+/// here; `every_schema_key_is_written_and_read_back` checks it against the
+/// schema, so a parameter added to a [`TABLES`] group must be added here too.
 pub fn to_toml(params: &Params<f64>, origin: &Provenance, comment: &[String]) -> String {
     use core::fmt::Write;
     let calib = &params.calib;
@@ -352,6 +358,33 @@ mod tests {
             "displacement, force, area and thermal data"
         );
         assert!(origin.missing().is_empty());
+    }
+
+    /// Every parameter of the file's groups, changed from its default, goes
+    /// through `to_toml` and `parse` unchanged (keys from the schema, not
+    /// from the writer).
+    #[test]
+    fn every_schema_key_is_written_and_read_back() {
+        let mut p = Params::<f64>::default();
+        let specs: Vec<_> = SPECS.iter().filter(|s| TABLES.contains(&s.group)).collect();
+        assert!(specs.len() >= 12, "{}", specs.len());
+        for s in &specs {
+            let changed = match p.get(s.name).unwrap() {
+                ParamValue::Real(x) => ParamValue::Real(if x == 0.0 { 1e-9 } else { x * 1.0625 }),
+                ParamValue::Bool(b) => ParamValue::Bool(!b),
+                ParamValue::Spring(_) => ParamValue::Spring(estimator::estimator::SpringKind::OddPolynomial),
+            };
+            assert!(p.set(s.name, changed), "{}", s.name);
+        }
+        let text = to_toml(&p, &Provenance::default(), &[]);
+        for s in &specs {
+            let line = format!("\n{} = ", s.field);
+            assert!(text.contains(&line), "{} is not written:\n{text}", s.name);
+        }
+        let mut q = Params::<f64>::default();
+        parse(&text, &mut q).unwrap();
+        assert_eq!(q, p, "{text}");
+        assert_ne!(q, Params::<f64>::default());
     }
 
     #[test]
