@@ -2,15 +2,22 @@
 //! which the model description, the GUID, the documentation and the get/set
 //! dispatch all come.
 //!
-//! Value references are grouped so that a new estimator parameter gets the
-//! next free number of its group without disturbing the others:
+//! The inputs and outputs are written here; the parameter rows are
+//! generated from the estimator's parameter schema
+//! (`estimator::for_each_param!`, in `estimator/src/schema.rs`), which holds
+//! each parameter's name, value reference, variability, units, bounds and
+//! description. To add a parameter, add its row there, not here.
+//!
+//! Value references (in the schema) are grouped so that a new estimator
+//! parameter gets the next free number of its group without disturbing the
+//! others:
 //! inputs 0–9, outputs 10–49, top-level parameters 100–199, `bellows.*` 200,
 //! `calib.*` 300, `actuator.*` 400, `linkage.*` 500, `observer.*` 600,
 //! `detect.*` 700, `passive.*` 800, `faults.*` 900, `stop.*` 1000.
 //!
-//! Parameter names are the field paths of `estimator::Params` (the [`param!`]
-//! macro derives the name from the path, so they cannot drift apart), and a
-//! test checks that every field of `Params` has exactly one row.
+//! Parameter names are the field paths of `estimator::Params` (the row macro
+//! derives the name from the path, so they cannot drift apart), and a test
+//! checks that every field of `Params` has exactly one row.
 //!
 //! Variability is chosen per physics: geometry, masses, the bellows and the
 //! internal period are `fixed` (they shape the estimator's structure);
