@@ -367,3 +367,109 @@ macro_rules! param_types {
     };
 }
 crate::for_each_param!(param_types);
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::Estimator;
+
+    /// The FMU keeps names and value references unique; the schema is where
+    /// they are declared, so it is checked here too.
+    #[test]
+    fn names_and_value_references_are_unique() {
+        for (i, a) in SPECS.iter().enumerate() {
+            for b in &SPECS[i + 1..] {
+                assert_ne!(a.name, b.name);
+                assert_ne!(a.vr, b.vr, "{} and {}", a.name, b.name);
+            }
+            let dotted = if a.group.is_empty() {
+                a.field.to_string()
+            } else {
+                format!("{}.{}", a.group, a.field)
+            };
+            assert_eq!(a.name, dotted);
+        }
+    }
+
+    /// `get` reads the field the name says and `set` writes it: a changed
+    /// value changes its own group (compared with the derived `PartialEq`,
+    /// independently of the generated code) and no other parameter.
+    #[test]
+    fn get_and_set_reach_the_named_field_only() {
+        let d = Params::<f64>::default();
+        let groups = |p: &Params<f64>| {
+            [
+                p.bellows == d.bellows,
+                p.calib == d.calib,
+                p.actuator == d.actuator,
+                p.linkage == d.linkage,
+                p.observer == d.observer,
+                p.detect == d.detect,
+                p.passive == d.passive,
+                p.stop == d.stop,
+                p.faults == d.faults,
+            ]
+        };
+        let names = [
+            "bellows", "calib", "actuator", "linkage", "observer", "detect", "passive", "stop",
+            "faults",
+        ];
+        for s in SPECS {
+            let mut p = d;
+            let changed = match p.get(s.name).unwrap() {
+                ParamValue::Real(x) => ParamValue::Real(x + 1.0),
+                ParamValue::Bool(b) => ParamValue::Bool(!b),
+                ParamValue::Spring(_) => ParamValue::Spring(SpringKind::Analytic),
+            };
+            assert!(p.set(s.name, changed), "{}", s.name);
+            assert_eq!(p.get(s.name), Some(changed));
+            assert_ne!(p, d, "{}", s.name);
+            for (g, same) in names.iter().zip(groups(&p)) {
+                assert_eq!(same, *g != s.group, "{} changed {g}", s.name);
+            }
+            for other in SPECS.iter().filter(|o| o.name != s.name) {
+                assert_eq!(
+                    p.get(other.name),
+                    d.get(other.name),
+                    "{} changed {}",
+                    s.name,
+                    other.name
+                );
+            }
+            // A value of another kind is refused and changes nothing.
+            let wrong = match s.kind {
+                ParamKind::Real => ParamValue::Bool(true),
+                _ => ParamValue::Real(1.0),
+            };
+            let q = p;
+            assert!(!p.set(s.name, wrong), "{}", s.name);
+            assert_eq!(p, q);
+        }
+        assert_eq!(d.get("observer.nothing"), None);
+    }
+
+    /// Every number parameter has at least the `finite` rule: NaN is
+    /// refused with the parameter's own name.
+    #[test]
+    fn every_number_refuses_nan_by_name() {
+        for s in SPECS.iter().filter(|s| s.kind == ParamKind::Real) {
+            let mut p = Params::<f64>::default();
+            p.set(s.name, ParamValue::Real(f64::NAN));
+            let e = Estimator::new(p).unwrap_err();
+            assert_eq!(e.name, s.name, "{e}");
+            assert_eq!(e.requirement, "must be finite", "{e}");
+        }
+    }
+
+    /// `cast` rounds every number to nearest and keeps the rest.
+    #[test]
+    fn cast_to_f32_rounds_each_value() {
+        let d = Params::<f64>::default();
+        let f = d.cast::<f32>();
+        assert_eq!(f.calib.S, 0.058658_f32);
+        assert_eq!(f.linkage.y_C, y_c_default() as f32);
+        assert_eq!(f.calib.spring_model, d.calib.spring_model);
+        assert_eq!(f.gauge_inputs, d.gauge_inputs);
+        assert_eq!(f.actuator.A_eff, d.actuator.A_eff as f32);
+    }
+}

@@ -24,7 +24,7 @@ use crate::detection::ContactEvent;
 use crate::error::{err, ParamError};
 use crate::faults::{ChannelLimits, JUMP_SIGMAS};
 use crate::gas::ThermalState;
-use crate::kinematics::FixedAngles;
+use crate::kinematics::{FixedAngles, Linkage, LinkagePoint};
 use crate::observer::{self, AdaptiveGains};
 use crate::params::Params;
 use crate::passive::PassiveSample;
@@ -218,7 +218,6 @@ impl<T: Real> Estimator<T> {
     /// [`Estimator::step`] with readings already checked by
     /// [`Estimator::check_readings`] (absolute, compensated; `None` rejects the
     /// sample); the pressures in `input` are not read again.
-    #[allow(non_snake_case)]
     pub fn step_checked(&mut self, input: &Input<T>, readings: Option<(T, T)>) -> Output<T> {
         if !Self::timing_ok(input) {
             return self.rejected();
@@ -236,162 +235,43 @@ impl<T: Real> Estimator<T> {
             input.dt
         };
         let prm = &self.params;
-        let l = &prm.linkage;
+        // A sample that spans rejected samples for longer than the mean
+        // innovation's memory (τ_m) says nothing about the noise and is not a
+        // transient (crate::observer::MomentumObserver::update_adaptive); a
+        // shorter gap, a single spike, is bridged by that memory.
+        let fresh;
+        let gains = if dt == self.nominal.dt {
+            &self.nominal
+        } else {
+            fresh = PeriodGains::new(prm, dt);
+            &fresh
+        };
+        let sample = Accepted {
+            input,
+            p1,
+            p2,
+            dt,
+            regular: self.state.skipped < c::<T>(observer::TAU_MEAN),
+            gains,
+        };
+        let reach = Reach {
+            y_lo: self.y_lo,
+            y_hi: self.y_hi,
+            angles: &self.angles,
+        };
         // Every rejection happens above: from here on the sample is accepted
         // and the state is updated in place (copying the whole state in and
         // out cost a sixth of the step). Keep it so: no early return below.
         let s = &mut self.state;
 
-        // Tare and the thermal state of the passive chamber.
-        if !s.tared && prm.calib.tare_at_init {
-            s.p0 = p2;
-            s.tared = true;
-        }
-        if s.initialized {
-            s.thermal.update(p2, dt, prm.calib.tau_th);
-        } else {
-            s.thermal = ThermalState::at_rest(p2);
-        }
-        // Eq. 22 with the thermal correction; y = S (1 − P0 φ/P), so ∂y/∂P = S P0 φ/P².
-        let y2 = s.thermal.displacement(prm.calib.S, s.p0, p2);
-        let dy2_dp2 = prm.calib.S * s.p0 * s.thermal.phi / (p2 * p2);
-
-        let sealed = !input.valve_inflate && !input.valve_exhaust;
-        let sample = PassiveSample {
-            p1,
-            y2,
-            dy2_dp2,
-            sealed,
-            dt,
-        };
-        let y_meas = s
-            .passive
-            .update(&sample, prm.calib.S1, prm.calib.tau_th, &prm.passive);
-
-        // A sample that spans rejected samples for longer than the mean
-        // innovation's memory (τ_m) says nothing about the noise and is not a
-        // transient (crate::observer::MomentumObserver::update_adaptive); a
-        // shorter gap, a single spike, is bridged by that memory.
-        let regular = s.skipped < c::<T>(observer::TAU_MEAN);
-        let gains = if dt == self.nominal.dt {
-            self.nominal
-        } else {
-            PeriodGains::new(prm, dt)
-        };
-        // Transients (crate::observer): the velocity filter's innovation and the
-        // observer's own score of the last sample raise the filter bandwidth
-        // towards observer.omega_max and the observer gain towards K_max.
-        let y_score = if s.filter.primed && regular {
-            let e = y_meas - (s.filter.y_hat + dt * s.filter.v_hat);
-            s.y_innovation
-                .score(e, c::<T>(Y_PRIOR), c::<T>(Y_FLOOR), &gains.observer)
-        } else {
-            T::zero()
-        };
-        let score = if s.observer.score > y_score {
-            s.observer.score
-        } else {
-            y_score
-        };
-        let (a0, b0) = gains.filter;
-        let (a1, b1) = gains.filter_fast;
-        let ab = (a0 + (a1 - a0) * score, b0 + (b1 - b0) * score);
-        let (y_f, v_f) = s.filter.update_with_gains(y_meas, dt, ab);
-
-        // θ from A7; beyond the reach the linkage is at a stop: clamp and flag.
-        // The pose carries θ's trigonometry for everything below.
-        let margin = c::<T>(THETA_MARGIN);
-        let (y, pose, clamped) = if y_f > self.y_hi {
-            (self.y_hi, l.point(margin), true)
-        } else if y_f < self.y_lo {
-            (self.y_lo, l.point(T::pi() - margin), true)
-        } else {
-            match l.point_of_y(&self.angles, y_f) {
-                Some(pt) => (y_f, pt, false),
-                None => (s.last.y, l.point(s.last.theta), true),
-            }
-        };
-        let theta = pose.theta;
-        let (y_dot, theta_dot) = if clamped {
-            (T::zero(), T::zero())
-        } else {
-            (v_f, v_f / pose.dy_dtheta(l))
-        };
-
-        // Momentum observer (Eq. 27–34).
-        // A_eff(y) at the estimated y (Actuator::dA_eff_dy); with the default
-        // slope 0 this is A_eff exactly (A_eff + 0 · y rounds to A_eff).
-        let a_eff = prm.actuator.A_eff + prm.actuator.dA_eff_dy * y;
-        let f_a = a_eff * (p1 - p2);
-        let spring = prm.spring();
-        let beta = observer::beta_at(l, &spring, f_a, y, &pose, theta_dot, input.gravity_dir);
-        let momentum = pose.mass(l) * theta_dot;
-        // At an end stop the stop's force is not the object's (crate::stop).
-        let was_at_stop = s.stop.at_stop;
-        let at_stop = s.stop.update(y, dt, &prm.stop);
-        let resting = s.stop.resting(&prm.stop, dt);
-        let dx_dtheta = pose.dx_dtheta(l);
-        let scale = c::<T>(observer::CONTACT_FINGERS) * dx_dtheta;
-        if (at_stop && !resting) || (was_at_stop && !at_stop) {
-            s.observer.clear(momentum, beta);
-        } else if clamped {
-            s.observer.hold(momentum, beta);
-        } else {
-            s.observer.update_adaptive(
-                momentum,
-                beta,
-                dt,
-                scale,
-                y_score,
-                regular,
-                &gains.observer,
-            );
-        }
-        let F_e = s
-            .stop
-            .object_force(observer::contact_force(s.observer.r, dx_dtheta), resting);
-        let sigma_r = if at_stop && !resting {
-            T::zero()
-        } else {
-            s.observer.sigma_residual() / scale.abs()
-        };
-        let F_e_sigma =
-            (sigma_r * sigma_r + prm.observer.sigma_model * prm.observer.sigma_model).sqrt();
-
-        // Detection.
-        let x_f = pose.x_f(l);
-        match s.contact.update_blended(
-            F_e,
-            dt,
-            gains.fdot,
-            input.valve_exhaust,
-            at_stop,
-            &prm.detect,
-        ) {
-            ContactEvent::Onset => s.stiffness.start(x_f, F_e),
-            ContactEvent::Release | ContactEvent::Lost => s.stiffness.stop(),
-            ContactEvent::None => s.stiffness.update(x_f, F_e, &prm.detect),
-        }
-
-        let out = Output {
-            y,
-            y_dot,
-            theta,
-            x_f,
-            F_e,
-            F_e_sigma,
-            at_stop,
-            contact: s.contact.contact,
-            contact_lost: s.contact.contact_lost,
-            stiffness: s.stiffness.k,
-            stiffness_valid: s.stiffness.valid,
-            leak_suspected: s.passive.leak_suspected,
-            sensor_fault: clamped || s.monitor.compensating(),
-        };
-        s.last = out;
-        s.initialized = true;
-        s.skipped = T::zero();
-        out
+        let (y2, dy2_dp2) = passive_chamber(s, prm, &sample);
+        let y_meas = measured_displacement(s, prm, &sample, y2, dy2_dp2);
+        let tracked = track_velocity(s, &sample, y_meas);
+        let kin = linkage_pose(&prm.linkage, &reach, &s.last, &tracked);
+        let force = contact_force(s, prm, &sample, &kin, tracked.score);
+        let x_f = kin.pose.x_f(&prm.linkage);
+        detect_contact(s, prm, &sample, x_f, &force);
+        publish(s, &kin, &force, x_f)
     }
 
     /// Takes `p2` (in the input's units: gauge if `gauge_inputs`) as the rest
@@ -444,5 +324,457 @@ impl<T: Real> Estimator<T> {
     /// The output after the last valid sample.
     pub fn output(&self) -> Output<T> {
         self.state.last
+    }
+}
+
+/// An accepted sample as the stages see it: checked absolute pressures, the
+/// period it spans and the gains of that period.
+struct Accepted<'a, T> {
+    input: &'a Input<T>,
+    /// Active- and passive-chamber pressures, absolute and compensated, Pa.
+    p1: T,
+    p2: T,
+    /// Time since the last processed sample, s (rejected samples included
+    /// with the supervision on).
+    dt: T,
+    /// No longer gap than the mean innovation's memory precedes it.
+    regular: bool,
+    gains: &'a PeriodGains<T>,
+}
+
+/// The linkage's reach, where a displacement is clamped (see [`Estimator`]).
+struct Reach<'a, T> {
+    y_lo: T,
+    y_hi: T,
+    angles: &'a FixedAngles<T>,
+}
+
+/// What the velocity filter made of a displacement measurement.
+struct Tracked<T> {
+    /// Filtered displacement ŷ, m, and velocity, m/s.
+    y: T,
+    v: T,
+    /// Transient score of the filter's innovation (0 when not primed or
+    /// after a long gap), [`crate::observer`].
+    score: T,
+}
+
+/// The linkage at the filtered displacement.
+struct Kinematics<T> {
+    /// Displacement, clamped to the reach, m.
+    y: T,
+    /// θ and its trigonometry.
+    pose: LinkagePoint<T>,
+    /// y was beyond the reach (or θ not found): the velocities are 0.
+    clamped: bool,
+    /// ẏ, m/s, and θ̇ = ẏ / (∂y/∂θ) (A11), rad/s.
+    y_dot: T,
+    theta_dot: T,
+}
+
+/// The momentum observer's verdict on one sample.
+#[allow(non_snake_case)]
+struct Force<T> {
+    /// Per-finger contact force, N, and its 1-σ uncertainty, N.
+    F_e: T,
+    F_e_sigma: T,
+    /// The slider is at an end stop ([`crate::stop`]).
+    at_stop: bool,
+}
+
+/// Stage 2–3a: tare P0,2 on the first sample (`calib.tare_at_init`), advance
+/// the passive chamber's thermal state (ERRATA 6), and y2 from P2 by Eq. 22:
+/// y = S (1 − P0 φ / P), with ∂y/∂P = S P0 φ / P² for the fusion.
+#[inline(always)]
+fn passive_chamber<T: Real>(s: &mut EstimatorState<T>, prm: &Params<T>, a: &Accepted<T>) -> (T, T) {
+    let p2 = a.p2;
+    if !s.tared && prm.calib.tare_at_init {
+        s.p0 = p2;
+        s.tared = true;
+    }
+    if s.initialized {
+        s.thermal.update(p2, a.dt, prm.calib.tau_th);
+    } else {
+        s.thermal = ThermalState::at_rest(p2);
+    }
+    let y2 = s.thermal.displacement(prm.calib.S, s.p0, p2);
+    let dy2_dp2 = prm.calib.S * s.p0 * s.thermal.phi / (p2 * p2);
+    (y2, dy2_dp2)
+}
+
+/// Stage 3b: the displacement measurement, y2 alone or, with both valves
+/// closed, fused with the active chamber's Boyle estimate ([`crate::passive`]).
+#[inline(always)]
+fn measured_displacement<T: Real>(
+    s: &mut EstimatorState<T>,
+    prm: &Params<T>,
+    a: &Accepted<T>,
+    y2: T,
+    dy2_dp2: T,
+) -> T {
+    let sample = PassiveSample {
+        p1: a.p1,
+        y2,
+        dy2_dp2,
+        sealed: !a.input.valve_inflate && !a.input.valve_exhaust,
+        dt: a.dt,
+    };
+    s.passive
+        .update(&sample, prm.calib.S1, prm.calib.tau_th, &prm.passive)
+}
+
+/// Stage 4: ŷ and ẏ from the tracking loop ([`crate::filter`]). Transients
+/// ([`crate::observer`]): the filter's innovation and the observer's own
+/// score of the last sample raise the filter bandwidth towards
+/// `observer.omega_max` (and, in [`contact_force`], the gain towards K_max).
+#[inline(always)]
+fn track_velocity<T: Real>(s: &mut EstimatorState<T>, a: &Accepted<T>, y_meas: T) -> Tracked<T> {
+    let dt = a.dt;
+    let gains = a.gains;
+    let y_score = if s.filter.primed && a.regular {
+        let e = y_meas - (s.filter.y_hat + dt * s.filter.v_hat);
+        s.y_innovation
+            .score(e, c::<T>(Y_PRIOR), c::<T>(Y_FLOOR), &gains.observer)
+    } else {
+        T::zero()
+    };
+    let score = if s.observer.score > y_score {
+        s.observer.score
+    } else {
+        y_score
+    };
+    let (a0, b0) = gains.filter;
+    let (a1, b1) = gains.filter_fast;
+    let ab = (a0 + (a1 - a0) * score, b0 + (b1 - b0) * score);
+    let (y, v) = s.filter.update_with_gains(y_meas, dt, ab);
+    Tracked {
+        y,
+        v,
+        score: y_score,
+    }
+}
+
+/// Stage 5: θ from the inverse of A7 and θ̇ = ẏ / (∂y/∂θ) (A11). Beyond the
+/// reach the linkage is at a stop: y is clamped, the velocities are 0 and
+/// the sample is flagged. The pose carries θ's trigonometry for the rest.
+#[inline(always)]
+fn linkage_pose<T: Real>(
+    l: &Linkage<T>,
+    reach: &Reach<T>,
+    last: &Output<T>,
+    t: &Tracked<T>,
+) -> Kinematics<T> {
+    let margin = c::<T>(THETA_MARGIN);
+    let (y, pose, clamped) = if t.y > reach.y_hi {
+        (reach.y_hi, l.point(margin), true)
+    } else if t.y < reach.y_lo {
+        (reach.y_lo, l.point(T::pi() - margin), true)
+    } else {
+        match l.point_of_y(reach.angles, t.y) {
+            Some(pt) => (t.y, pt, false),
+            None => (last.y, l.point(last.theta), true),
+        }
+    };
+    let (y_dot, theta_dot) = if clamped {
+        (T::zero(), T::zero())
+    } else {
+        (t.v, t.v / pose.dy_dtheta(l))
+    };
+    Kinematics {
+        y,
+        pose,
+        clamped,
+        y_dot,
+        theta_dot,
+    }
+}
+
+/// Stages 6–7: the end stops ([`crate::stop`]; at a stop the observer
+/// restarts from 0, since the stop's force is not the object's) and the
+/// momentum observer (Eq. 27–34, ERRATA 9–10), its gain scheduled on
+/// transients, giving F_e (Eq. 34) and its 1-σ uncertainty.
+#[inline(always)]
+#[allow(non_snake_case)]
+fn contact_force<T: Real>(
+    s: &mut EstimatorState<T>,
+    prm: &Params<T>,
+    a: &Accepted<T>,
+    k: &Kinematics<T>,
+    y_score: T,
+) -> Force<T> {
+    let l = &prm.linkage;
+    let (y, pose, dt) = (k.y, &k.pose, a.dt);
+    // A_eff(y) at the estimated y (Actuator::dA_eff_dy); with the default
+    // slope 0 this is A_eff exactly (A_eff + 0 · y rounds to A_eff).
+    let a_eff = prm.actuator.A_eff + prm.actuator.dA_eff_dy * y;
+    let f_a = a_eff * (a.p1 - a.p2);
+    let spring = prm.spring();
+    let beta = observer::beta_at(l, &spring, f_a, y, pose, k.theta_dot, a.input.gravity_dir);
+    let momentum = pose.mass(l) * k.theta_dot;
+    let was_at_stop = s.stop.at_stop;
+    let at_stop = s.stop.update(y, dt, &prm.stop);
+    let resting = s.stop.resting(&prm.stop, dt);
+    let dx_dtheta = pose.dx_dtheta(l);
+    let scale = c::<T>(observer::CONTACT_FINGERS) * dx_dtheta;
+    if (at_stop && !resting) || (was_at_stop && !at_stop) {
+        s.observer.clear(momentum, beta);
+    } else if k.clamped {
+        s.observer.hold(momentum, beta);
+    } else {
+        s.observer.update_adaptive(
+            momentum,
+            beta,
+            dt,
+            scale,
+            y_score,
+            a.regular,
+            &a.gains.observer,
+        );
+    }
+    let F_e = s
+        .stop
+        .object_force(observer::contact_force(s.observer.r, dx_dtheta), resting);
+    let sigma_r = if at_stop && !resting {
+        T::zero()
+    } else {
+        s.observer.sigma_residual() / scale.abs()
+    };
+    let F_e_sigma =
+        (sigma_r * sigma_r + prm.observer.sigma_model * prm.observer.sigma_model).sqrt();
+    Force {
+        F_e,
+        F_e_sigma,
+        at_stop,
+    }
+}
+
+/// Stage 8: contact, contact loss ([`crate::detection`]) and the stiffness
+/// fit over the fingertip's travel since the onset.
+#[inline(always)]
+fn detect_contact<T: Real>(
+    s: &mut EstimatorState<T>,
+    prm: &Params<T>,
+    a: &Accepted<T>,
+    x_f: T,
+    f: &Force<T>,
+) {
+    match s.contact.update_blended(
+        f.F_e,
+        a.dt,
+        a.gains.fdot,
+        a.input.valve_exhaust,
+        f.at_stop,
+        &prm.detect,
+    ) {
+        ContactEvent::Onset => s.stiffness.start(x_f, f.F_e),
+        ContactEvent::Release | ContactEvent::Lost => s.stiffness.stop(),
+        ContactEvent::None => s.stiffness.update(x_f, f.F_e, &prm.detect),
+    }
+}
+
+/// The output of an accepted sample, kept as the last valid one.
+#[inline(always)]
+fn publish<T: Real>(
+    s: &mut EstimatorState<T>,
+    k: &Kinematics<T>,
+    f: &Force<T>,
+    x_f: T,
+) -> Output<T> {
+    let out = Output {
+        y: k.y,
+        y_dot: k.y_dot,
+        theta: k.pose.theta,
+        x_f,
+        F_e: f.F_e,
+        F_e_sigma: f.F_e_sigma,
+        at_stop: f.at_stop,
+        contact: s.contact.contact,
+        contact_lost: s.contact.contact_lost,
+        stiffness: s.stiffness.k,
+        stiffness_valid: s.stiffness.valid,
+        leak_suspected: s.passive.leak_suspected,
+        sensor_fault: k.clamped || s.monitor.compensating(),
+    };
+    s.last = out;
+    s.initialized = true;
+    s.skipped = T::zero();
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    //! Each stage of the pipeline on its own, against what its equation or
+    //! its contract says (the whole step is tested in `tests/`).
+    use super::*;
+
+    fn setup() -> (Params<f64>, EstimatorState<f64>, PeriodGains<f64>) {
+        let prm = Params::<f64>::default();
+        let gains = PeriodGains::new(&prm, prm.observer.dt);
+        (prm, EstimatorState::default(), gains)
+    }
+
+    fn input(p1: f64, p2: f64, inflate: bool, exhaust: bool) -> Input<f64> {
+        Input {
+            p1,
+            p2,
+            valve_inflate: inflate,
+            valve_exhaust: exhaust,
+            gravity_dir: 0.0,
+            dt: 1e-3,
+        }
+    }
+
+    fn accepted<'a>(i: &'a Input<f64>, g: &'a PeriodGains<f64>) -> Accepted<'a, f64> {
+        Accepted {
+            input: i,
+            p1: i.p1,
+            p2: i.p2,
+            dt: i.dt,
+            regular: true,
+            gains: g,
+        }
+    }
+
+    /// Eq. 22, isothermal (the default τ_th = 0): P0 S = P (S − y), so a P2
+    /// of P0 S / (S − y) is a displacement y, and ∂y/∂P = S P0 / P².
+    #[test]
+    fn passive_chamber_tares_then_inverts_boyles_law() {
+        let (prm, mut s, g) = setup();
+        let p0 = 101_000.0;
+        let i = input(p0, p0, true, false);
+        let (y2, _) = passive_chamber(&mut s, &prm, &accepted(&i, &g));
+        assert!(s.tared && s.p0 == p0 && y2 == 0.0, "{y2}");
+        s.initialized = true;
+        let (big_s, y) = (prm.calib.S, 3e-3);
+        let p2 = p0 * big_s / (big_s - y);
+        let i = input(p0, p2, true, false);
+        let (y2, dy2) = passive_chamber(&mut s, &prm, &accepted(&i, &g));
+        assert!((y2 - y).abs() < 1e-12, "{y2}");
+        assert!((dy2 - big_s * p0 / (p2 * p2)).abs() < 1e-15, "{dy2}");
+    }
+
+    /// With a valve open there is no second measurement: y2 is passed on.
+    #[test]
+    fn measured_displacement_is_y2_with_a_valve_open() {
+        let (prm, mut s, g) = setup();
+        let i = input(150_000.0, 110_000.0, true, false);
+        let y = measured_displacement(&mut s, &prm, &accepted(&i, &g), 2.5e-3, 5e-8);
+        assert_eq!(y, 2.5e-3);
+    }
+
+    /// The type-2 tracking loop follows a ramp without lag ([`crate::filter`]):
+    /// after 0.2 s (80 time constants at ω_v = 400 rad/s) ŷ and ẏ are the ramp's.
+    #[test]
+    fn track_velocity_follows_a_ramp() {
+        let (_, mut s, g) = setup();
+        let i = input(0.0, 0.0, true, false);
+        let a = accepted(&i, &g);
+        let v = 0.02;
+        let mut t = Tracked {
+            y: 0.0,
+            v: 0.0,
+            score: 1.0,
+        };
+        for k in 0..200 {
+            t = track_velocity(&mut s, &a, v * k as f64 * 1e-3);
+            if k == 0 {
+                assert_eq!(t.score, 0.0, "no score before the filter is primed");
+            }
+        }
+        assert!((t.y - v * 0.199).abs() < 1e-9, "{}", t.y);
+        assert!((t.v - v).abs() < 1e-6, "{}", t.v);
+    }
+
+    /// Inside the reach θ is the inverse of A7 and θ̇ = ẏ / (∂y/∂θ) (A11);
+    /// beyond it y is clamped and the velocities are 0.
+    #[test]
+    fn linkage_pose_inverts_a7_and_clamps_beyond_the_reach() {
+        let (prm, _, _) = setup();
+        let est = Estimator::new(prm).unwrap();
+        let l = &prm.linkage;
+        let reach = Reach {
+            y_lo: est.y_lo,
+            y_hi: est.y_hi,
+            angles: &est.angles,
+        };
+        let last = est.output();
+        let t = Tracked {
+            y: 4e-3,
+            v: 0.05,
+            score: 0.0,
+        };
+        let k = linkage_pose(l, &reach, &last, &t);
+        let theta = l.theta_of_y(4e-3).unwrap();
+        assert!(!k.clamped);
+        assert!((k.pose.theta - theta).abs() < 1e-12, "{}", k.pose.theta);
+        assert!((l.y_of_theta(k.pose.theta) - 4e-3).abs() < 1e-12);
+        assert!((k.theta_dot - 0.05 / l.dy_dtheta(theta)).abs() < 1e-9);
+        let beyond = Tracked {
+            y: est.y_hi + 1e-3,
+            v: 0.05,
+            score: 0.0,
+        };
+        let k = linkage_pose(l, &reach, &last, &beyond);
+        assert!(k.clamped && k.y == est.y_hi && k.y_dot == 0.0 && k.theta_dot == 0.0);
+        assert_eq!(k.pose.theta, THETA_MARGIN);
+    }
+
+    /// At rest with no pressure difference and no gravity the observer sees
+    /// no force, and F_e_sigma is at least the model part σ_model.
+    #[test]
+    fn contact_force_is_zero_at_rest() {
+        let (prm, _, g) = setup();
+        let est = Estimator::new(prm).unwrap();
+        let mut s = *est.state();
+        let i = input(101_325.0, 101_325.0, false, false);
+        let a = accepted(&i, &g);
+        let reach = Reach {
+            y_lo: est.y_lo,
+            y_hi: est.y_hi,
+            angles: &est.angles,
+        };
+        let rest = Tracked {
+            y: 0.0,
+            v: 0.0,
+            score: 0.0,
+        };
+        let k = linkage_pose(&prm.linkage, &reach, &s.last, &rest);
+        for _ in 0..50 {
+            let f = contact_force(&mut s, &prm, &a, &k, 0.0);
+            assert!(f.F_e.abs() < 1e-12 && !f.at_stop, "{}", f.F_e);
+            assert!(f.F_e_sigma >= prm.observer.sigma_model);
+        }
+    }
+
+    /// A force above μ_cd for longer than the debounce is a contact, and its
+    /// onset starts the stiffness fit; `publish` keeps the output as the last
+    /// valid one.
+    #[test]
+    fn detect_contact_and_publish() {
+        let (prm, mut s, g) = setup();
+        let i = input(101_325.0, 101_325.0, true, false);
+        let a = accepted(&i, &g);
+        let f = Force {
+            F_e: 2.0 * prm.detect.mu_cd,
+            F_e_sigma: 0.1,
+            at_stop: false,
+        };
+        let n = (prm.detect.debounce / 1e-3).ceil() as usize + 2;
+        for _ in 0..n {
+            detect_contact(&mut s, &prm, &a, 0.04, &f);
+        }
+        assert!(s.contact.contact);
+        let k = Kinematics {
+            y: 1e-3,
+            pose: prm.linkage.point(1.0),
+            clamped: false,
+            y_dot: 0.0,
+            theta_dot: 0.0,
+        };
+        s.skipped = 2e-3;
+        let out = publish(&mut s, &k, &f, 0.04);
+        assert!(out.contact && out.F_e == f.F_e && out.theta == 1.0);
+        assert_eq!(s.last, out);
+        assert!(s.initialized && s.skipped == 0.0);
     }
 }

@@ -463,3 +463,65 @@ impl<'a> ser::SerializeMap for &'a mut FiniteWalker {
         Ok(())
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::Estimator;
+
+    fn refusal(edit: impl Fn(&mut EstimatorState<f64>)) -> String {
+        let est = Estimator::new(Params::<f64>::default()).unwrap();
+        let mut s = *est.state();
+        edit(&mut s);
+        validate_state(&s).unwrap_err().to_string()
+    }
+
+    /// The walk reaches nested fields, array elements and fields that no
+    /// list names, and reports each by its path.
+    #[test]
+    fn the_walk_names_the_non_finite_number_by_its_path() {
+        assert_eq!(
+            refusal(|s| s.stiffness.p[2] = f64::INFINITY),
+            "state.stiffness.p[2] (inf) must be finite"
+        );
+        assert_eq!(
+            refusal(|s| s.stiffness.theta[0] = f64::NAN),
+            "state.stiffness.theta[0] (NaN) must be finite"
+        );
+        assert_eq!(
+            refusal(|s| s.observer.innovation.var = f64::NAN),
+            "state.observer.innovation.var (NaN) must be finite"
+        );
+        assert_eq!(
+            refusal(|s| s.monitor.p2.jump_first = f64::NEG_INFINITY),
+            "state.monitor.p2.jump_first (-inf) must be finite"
+        );
+        assert_eq!(
+            refusal(|s| s.last.F_e_sigma = f64::NAN),
+            "state.last.F_e_sigma (NaN) must be finite"
+        );
+    }
+
+    /// After the walk, the two rules on values: time skipped is not
+    /// negative, P0 is positive. A finite state passes.
+    #[test]
+    fn finite_states_pass_and_the_value_rules_still_apply() {
+        let est = Estimator::new(Params::<f64>::default()).unwrap();
+        assert_eq!(validate_state(est.state()), Ok(()));
+        assert_eq!(
+            refusal(|s| s.skipped = -1e-3),
+            "state.skipped (-0.001 s) must not be negative"
+        );
+        assert_eq!(refusal(|s| s.p0 = 0.0), "state.p0 (0 Pa) must be positive");
+    }
+
+    /// The same walk on an f32 state.
+    #[test]
+    fn the_walk_checks_f32_states() {
+        let est = Estimator::new(Params::<f64>::default().cast::<f32>()).unwrap();
+        let mut s = *est.state();
+        s.filter.v_hat = f32::NAN;
+        let e = validate_state(&s).unwrap_err();
+        assert_eq!(e.name, "state.filter.v_hat");
+    }
+}
