@@ -263,9 +263,10 @@ fn read_table(table: &str, t: &Table, params: &mut Params<f64>) -> Result<(), St
 /// reads (every field, SI units), after `comment` lines prefixed with `# `
 /// and the `[calibration]` record `origin`. The calibration tool and the
 /// packaging step's default file both come from here, so writer and reader
-/// cannot disagree. The layout (aligned comments with notes) is written out
-/// here; `every_schema_key_is_written_and_read_back` checks it against the
-/// schema, so a parameter added to a [`TABLES`] group must be added here too.
+/// cannot disagree. The layout of the existing keys (aligned comments with
+/// notes) is written out here; any other key of a [`TABLES`] group (a
+/// parameter added to the schema since) follows from the schema, and
+/// `every_schema_key_is_written_and_read_back` checks that none is missing.
 pub fn to_toml(params: &Params<f64>, origin: &Provenance, comment: &[String]) -> String {
     use core::fmt::Write;
     let calib = &params.calib;
@@ -301,11 +302,35 @@ pub fn to_toml(params: &Params<f64>, origin: &Provenance, comment: &[String]) ->
     let _ = writeln!(s, "k1 = {:?}           # N/m", calib.k1);
     let _ = writeln!(s, "k3 = {:?}           # N/m^3", calib.k3);
     let _ = writeln!(s, "k5 = {:?}           # N/m^5", calib.k5);
+    rest_of_table(&mut s, "calib", params);
     let _ = writeln!(s);
     let _ = writeln!(s, "[actuator]");
     let _ = writeln!(s, "A_eff = {:?}        # m^2 at y = 0", params.actuator.A_eff);
     let _ = writeln!(s, "dA_eff_dy = {:?}    # m^2/m: A_eff(y) = A_eff + dA_eff_dy y", params.actuator.dA_eff_dy);
+    rest_of_table(&mut s, "actuator", params);
     s
+}
+
+/// Writes the parameters of group `table` that the lines above did not
+/// (a parameter added to the schema after them), from the schema: the
+/// value, then its unit and description as the comment.
+fn rest_of_table(s: &mut String, table: &str, params: &Params<f64>) {
+    use core::fmt::Write;
+    let section = &s[s.rfind(&format!("[{table}]")).unwrap_or(0)..];
+    let missing: Vec<_> = SPECS
+        .iter()
+        .filter(|p| p.group == table && !section.contains(&format!("\n{} = ", p.field)))
+        .collect();
+    for spec in missing {
+        let value = match params.get(spec.name) {
+            Some(ParamValue::Real(x)) => format!("{x:?}"),
+            Some(ParamValue::Bool(b)) => b.to_string(),
+            Some(ParamValue::Spring(k)) => crate::variables::spring_code(k).to_string(),
+            None => continue,
+        };
+        let sep = if spec.unit.is_empty() { "" } else { ": " };
+        let _ = writeln!(s, "{} = {value}   # {}{sep}{}", spec.field, spec.unit, spec.description);
+    }
 }
 
 /// The file shipped when no calibration is given: the estimator's defaults.
