@@ -62,7 +62,7 @@ fn remainder<T: Real>(x: T) -> T {
 
 /// Geometry and material of one bellows (paper Table 1), SI units.
 ///
-/// Defaults ([`crate::schema`]): The paper's LDPE bellows: d = 25 mm, t = 0.5 mm, N = 5, D0 = 32 mm,
+/// Defaults ([`crate::schema`]): the paper's LDPE bellows: d = 25 mm, t = 0.5 mm, N = 5, D0 = 32 mm,
 /// h0 = 6 mm, E = 172 MPa, mu = 0.439.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 #[allow(non_snake_case)]

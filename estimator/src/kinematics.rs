@@ -22,7 +22,7 @@ use serde::{Deserialize, Serialize};
 
 /// Geometry and mass properties of one side of the linkage (paper Table 2), SI.
 ///
-/// Defaults ([`crate::schema`]): A plausible gripper (the paper gives no geometry): R = 20 mm, L = 30 mm,
+/// Defaults ([`crate::schema`]): a plausible gripper (the paper gives no geometry): R = 20 mm, L = 30 mm,
 /// l = 50 mm, θ0 = 90°, y_C = √(L² − R²) so that y = 0 at θ = 90°.
 ///
 /// Choices, all parameters (the paper's Table 2 names them without values):

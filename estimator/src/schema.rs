@@ -1,6 +1,6 @@
 //! The parameter schema: every estimator parameter declared once.
 //!
-//! [`for_each_param!`] holds one row per parameter, grouped as `Params`
+//! [`for_each_param!`](crate::for_each_param) holds one row per parameter, grouped as `Params`
 //! groups them, in the order of the FMU's model description:
 //!
 //! ```text

@@ -29,7 +29,7 @@ pub struct Input<T> {
 
 impl Input<f64> {
     /// The same sample in another scalar, rounded to nearest: what an f32
-    /// estimator fed by the same sensors would see (compare [`Params::cast`]).
+    /// estimator fed by the same sensors would see (compare [`Params::cast`](crate::params::Params::cast)).
     pub fn cast<T: Real>(&self) -> Input<T> {
         Input {
             p1: c(self.p1),
@@ -81,7 +81,7 @@ pub struct Output<T> {
 pub struct EstimatorState<T> {
     /// A valid sample has been processed.
     pub initialized: bool,
-    /// P0,2 has been taken from a sample (`tare_at_init` or [`Estimator::tare`]).
+    /// P0,2 has been taken from a sample (`tare_at_init` or [`Estimator::tare`](crate::step::Estimator::tare)).
     pub tared: bool,
     /// Rest pressure of the passive chamber in use, Pa (absolute).
     pub p0: T,
