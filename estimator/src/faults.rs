@@ -274,23 +274,6 @@ impl<T: Real> ChannelMonitor<T> {
             -T::one()
         };
     }
-
-    /// Every number of the state, named, for [`crate::Estimator::set_state`]'s check.
-    pub fn numbers(&self) -> [T; 11] {
-        [
-            self.reference,
-            self.since_ref,
-            self.ref_flat,
-            self.ref_repeats,
-            self.last_raw,
-            self.flat,
-            self.repeats,
-            self.offset,
-            self.jump_first,
-            self.jump_last,
-            self.jump_time,
-        ]
-    }
 }
 
 /// The supervision of both channels.
