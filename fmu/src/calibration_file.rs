@@ -193,8 +193,15 @@ pub fn parse(text: &str, params: &mut Params<f64>) -> Result<Origin, String> {
         .keys()
         .find(|k| k.as_str() != "calibration" && !TABLES.contains(&k.as_str()))
     {
+        let mut read: Vec<String> = ["calibration"]
+            .iter()
+            .chain(TABLES)
+            .map(|t| format!("[{t}]"))
+            .collect();
+        let last = read.pop().unwrap_or_default();
         return Err(format!(
-            "unknown key or table '{key}' (the tables read are [calibration], [calib] and [actuator])"
+            "unknown key or table '{key}' (the tables read are {} and {last})",
+            read.join(", ")
         ));
     }
     let origin = match doc.get("calibration") {
@@ -206,17 +213,14 @@ pub fn parse(text: &str, params: &mut Params<f64>) -> Result<Origin, String> {
         }
         None => Origin::Unrecorded,
     };
-    let calib = match doc.get("calib") {
-        Some(Value::Table(t)) => t,
-        Some(other) => return Err(format!("calib = {other} must be a table ([calib])")),
-        None => return Err("has no [calib] table".into()),
-    };
     let mut p = *params;
-    read_table("calib", calib, &mut p)?;
-    match doc.get("actuator") {
-        None => {}
-        Some(Value::Table(t)) => read_table("actuator", t, &mut p)?,
-        Some(other) => return Err(format!("actuator = {other} must be a table ([actuator])")),
+    for &table in TABLES {
+        match doc.get(table) {
+            Some(Value::Table(t)) => read_table(table, t, &mut p)?,
+            Some(other) => return Err(format!("{table} = {other} must be a table ([{table}])")),
+            None if table == "calib" => return Err("has no [calib] table".into()),
+            None => {}
+        }
     }
     Estimator::new(p).map_err(|e| format!("the calibration is refused: {e}"))?;
     *params = p;
@@ -308,6 +312,12 @@ pub fn to_toml(params: &Params<f64>, origin: &Provenance, comment: &[String]) ->
     let _ = writeln!(s, "A_eff = {:?}        # m^2 at y = 0", params.actuator.A_eff);
     let _ = writeln!(s, "dA_eff_dy = {:?}    # m^2/m: A_eff(y) = A_eff + dA_eff_dy y", params.actuator.dA_eff_dy);
     rest_of_table(&mut s, "actuator", params);
+    // A group added to TABLES since: all of it from the schema.
+    for &table in TABLES.iter().filter(|t| !["calib", "actuator"].contains(t)) {
+        let _ = writeln!(s);
+        let _ = writeln!(s, "[{table}]");
+        rest_of_table(&mut s, table, params);
+    }
     s
 }
 
