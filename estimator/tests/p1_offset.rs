@@ -65,11 +65,17 @@ fn an_uncorrected_offset_biases_a_held_grasp_by_the_virtual_work_amount() {
 
 #[test]
 fn an_offset_that_is_not_a_zero_error_is_refused_naming_it() {
-    for bad in [f64::NAN, f64::INFINITY, 25e3, -20.5e3] {
+    for bad in [25e3, -20.5e3] {
         let mut p = Params::default();
         p.calib.P1_offset = bad;
         let e = Estimator::new(p).unwrap_err().to_string();
         assert!(e.contains("calib.P1_offset") && e.contains("20 kPa"), "{bad}: {e}");
+    }
+    for bad in [f64::NAN, f64::INFINITY] {
+        let mut p = Params::default();
+        p.calib.P1_offset = bad;
+        let e = Estimator::new(p).unwrap_err().to_string();
+        assert!(e.contains("calib.P1_offset") && e.contains("finite"), "{bad}: {e}");
     }
     let mut p = Params::default();
     p.calib.P1_offset = -600.0;
