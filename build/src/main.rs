@@ -1,12 +1,14 @@
-//! Packaging step: builds the two FMU shared libraries for every platform
-//! they ship for and writes `target/fmu/Mechanoreception.fmu` and
-//! `target/fmu/GripperPlant.fmu` (FMI 2.0), and their FMI 3.0 siblings
-//! `*-fmi3.fmu`, each holding one binary per platform.
+//! Packaging step: builds the FMU shared libraries for every platform they
+//! ship for and writes `target/fmu/<modelIdentifier>.fmu` (FMI 2.0) and its
+//! FMI 3.0 sibling `<modelIdentifier>-fmi3.fmu`, each holding one binary per
+//! platform; today Mechanoreception and GripperPlant.
 //!
-//! The model description and documentation come from the model crates
-//! themselves (their variable tables), so the package cannot disagree with
-//! the binary inside it. Zip entries use forward slashes and a fixed
-//! timestamp, so the same sources give the same archive.
+//! Which crates are FMUs, and the model descriptions, documentation and
+//! resources, come from the crates themselves ([`discover`]): a
+//! `[package.metadata.fmu]` table, and a metadata symbol in the host build
+//! of each library, so the package cannot disagree with the binary inside
+//! it and a new FMU crate needs no change here. Zip entries use forward
+//! slashes and a fixed timestamp, so the same sources give the same archive.
 //!
 //! Exit codes: 0 success, 1 bad data or a failed build (a calibration file
 //! that does not parse, a missing binary, cargo failing), 2 bad usage (an
@@ -16,17 +18,17 @@ use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::process::{Command, ExitCode};
 
-mod models;
+mod discover;
 mod platform;
 
 use platform::Platform;
 
 /// One FMU to package.
 pub struct Package {
-    model_identifier: &'static str,
+    model_identifier: String,
     /// The library's crate name (`[lib] name`): cargo writes
     /// `lib<name>.so` or `<name>.dll` from it.
-    lib_name: &'static str,
+    lib_name: String,
     /// modelDescription.xml of the FMI 2.0 and of the FMI 3.0 package.
     model_description: String,
     model_description_fmi3: String,
@@ -42,6 +44,7 @@ const VERSION: &str = env!("FMU_BUILD_VERSION");
 /// Packages the Mechanoreception and GripperPlant FMUs as Co-Simulation
 /// units for FMI 2.0 (`<Model>.fmu`) and FMI 3.0 (`<Model>-fmi3.fmu`), one
 /// binary per platform in each (the same library serves both standards).
+/// The FMUs are the workspace crates with a `[package.metadata.fmu]` table.
 ///
 /// By default it cross-builds every shipped platform: linux64 and
 /// aarch64-linux (linked by zig against glibc 2.17) and win64 (mingw-w64),
@@ -53,8 +56,9 @@ const VERSION: &str = env!("FMU_BUILD_VERSION");
 #[command(name = "fmu-build", version = VERSION, about, long_about)]
 struct Cli {
     /// Calibration file (TOML, as written by `mechano calibrate`) to bake into
-    /// Mechanoreception.fmu as resources/calibration.toml. It is checked with
-    /// the FMU's own parser first. Default: the paper's constants.
+    /// Mechanoreception.fmu as resources/calibration.toml (into every model
+    /// packaged that ships that file). It is checked with the FMU's own
+    /// parser first. Default: the paper's constants.
     #[arg(long, value_name = "FILE")]
     calibration: Option<PathBuf>,
 
@@ -79,10 +83,18 @@ struct Cli {
     #[arg(long)]
     host_only: bool,
 
-    /// Do not run cargo; package the binaries that are already built.
-    /// Default: off (cargo builds whatever is out of date).
+    /// Do not build; package the binaries that are already built (cargo
+    /// metadata still lists the FMU crates). Default: off (cargo builds
+    /// whatever is out of date).
     #[arg(long)]
     no_cargo: bool,
+
+    /// Package only this FMU crate (the cargo package name, e.g.
+    /// gripper-plant); repeat it for several. It may name an example that a
+    /// plain run leaves out (`ship = false` in its [package.metadata.fmu]).
+    /// Default: every crate with [package.metadata.fmu] that ships.
+    #[arg(long = "package", short = 'p', value_name = "NAME")]
+    packages: Vec<String>,
 }
 
 fn workspace_root() -> PathBuf {
@@ -115,11 +127,11 @@ fn run_cargo(mut cmd: Command, what: &str) -> Result<(), String> {
     }
 }
 
-/// The host's ordinary release build: the `*-describe` binaries this tool
-/// runs, and the libraries `--host-only` packages.
+/// The host's ordinary release build: the libraries this tool asks for the
+/// packages' metadata, and that `--host-only` packages.
 fn cargo_build_host(packages: &[&str]) -> Result<(), String> {
     let mut cmd = cargo();
-    cmd.args(["build", "--release", "--quiet"]);
+    cmd.args(["build", "--release", "--quiet", "--lib"]);
     for p in packages {
         cmd.args(["-p", p]);
     }
@@ -163,7 +175,7 @@ fn library_path(pkg: &Package, p: &Platform, host: bool) -> PathBuf {
     } else {
         target_dir().join(&p.triple).join("release")
     };
-    dir.join(p.library_file(pkg.lib_name))
+    dir.join(p.library_file(&pkg.lib_name))
 }
 
 /// The standard a package is written for. Both packages of a model hold the
@@ -224,7 +236,7 @@ fn write_fmu(
         ));
     }
     std::fs::create_dir_all(out_dir).map_err(|e| format!("{}: {e}", out_dir.display()))?;
-    let path = out_dir.join(standard.file_name(pkg.model_identifier));
+    let path = out_dir.join(standard.file_name(&pkg.model_identifier));
     let file = std::fs::File::create(&path).map_err(|e| format!("{}: {e}", path.display()))?;
     let mut zip = zip::ZipWriter::new(file);
     let opts = SimpleFileOptions::default().compression_method(zip::CompressionMethod::Deflated);
@@ -267,24 +279,34 @@ fn run(cli: Cli) -> Result<(), String> {
     } else {
         cli.targets
     };
-    if !cli.no_cargo {
-        cargo_build_host(models::CARGO_PACKAGES)?;
-        if !host {
-            for p in &platforms {
-                cargo_build_target(p, models::CARGO_PACKAGES)?;
-            }
-        }
-    }
     let calibration = match &cli.calibration {
         Some(p) => {
             let text = std::fs::read_to_string(p).map_err(|e| format!("{}: {e}", p.display()))?;
-            models::check_calibration(p)?;
-            Some(text)
+            Some((p, text))
         }
         None => None,
     };
+    let models = discover::select(discover::model_crates()?, &cli.packages)?;
+    let names: Vec<&str> = models.iter().map(|m| m.package.as_str()).collect();
+    if !cli.no_cargo {
+        cargo_build_host(&names)?;
+        if !host {
+            for p in &platforms {
+                cargo_build_target(p, &names)?;
+            }
+        }
+    }
+    let mut packages = Vec::new();
+    for m in &models {
+        let lib = discover::Loaded::open(m)?;
+        let pkg = lib.package(m)?;
+        packages.push((lib, pkg));
+    }
+    if let Some((file, text)) = &calibration {
+        discover::replace_resource(&mut packages, "calibration.toml", file, text.as_bytes())?;
+    }
     let out = cli.out.unwrap_or_else(|| target_dir().join("fmu"));
-    for pkg in &models::packages(calibration)? {
+    for (_, pkg) in &packages {
         for standard in [Standard::Fmi2, Standard::Fmi3] {
             let path = write_fmu(pkg, standard, &platforms, host, &out)?;
             let folders: Vec<&str> = platforms.iter().map(|p| standard.folder(p)).collect();

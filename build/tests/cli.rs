@@ -42,6 +42,7 @@ fn help_explains_every_option() {
         ("--target <TRIPLE>", "x86_64-pc-windows-gnu"),
         ("--host-only", "development"),
         ("--no-cargo", "already built"),
+        ("--package <NAME>", "ship = false"),
         ("--version", "version"),
         ("--help", "help"),
     ] {
@@ -58,6 +59,7 @@ fn help_explains_every_option() {
         "--target",
         "--host-only",
         "--no-cargo",
+        "--package",
     ] {
         assert!(
             block(option).contains("Default:"),
@@ -134,4 +136,28 @@ fn a_missing_calibration_file_is_bad_data_naming_it() {
         !dir.join("Mechanoreception.fmu").exists(),
         "nothing is written on bad data"
     );
+}
+
+#[test]
+fn a_package_that_is_not_an_fmu_crate_is_bad_data_listing_the_fmu_crates() {
+    let dir = std::env::temp_dir().join(format!("fmu-build-cli-pkg-{}", std::process::id()));
+    let o = fmu_build(&[
+        "--no-cargo",
+        "--host-only",
+        "--package",
+        "mechanoreception-estimator",
+        "--out",
+        dir.to_str().unwrap(),
+    ]);
+    let (_, err) = text(&o);
+    assert_eq!(o.status.code(), Some(1), "{err}");
+    // The estimator is a workspace crate without [package.metadata.fmu]; the
+    // message lists the crates that have one, found by cargo metadata.
+    assert!(
+        err.starts_with("fmu-build: --package mechanoreception-estimator: not a crate with [package.metadata.fmu]")
+            && err.contains("mechanoreception-fmu")
+            && err.contains("gripper-plant"),
+        "{err}"
+    );
+    assert!(!dir.exists(), "nothing is written on bad data");
 }

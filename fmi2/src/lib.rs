@@ -171,6 +171,25 @@ pub trait Model: Clone + Serialize + DeserializeOwned + 'static {
         let _ = log;
         Ok(())
     }
+
+    /// The files the package ships in `resources/` unless the packager is
+    /// given others: (path inside `resources/`, contents). The default is
+    /// none.
+    fn default_resources() -> Vec<(&'static str, Vec<u8>)> {
+        Vec::new()
+    }
+
+    /// Checks `contents` as `resources/<name>` the way instantiation will
+    /// read it, so that the packager refuses a bad file instead of the
+    /// user's simulator. The default refuses every name: a model that reads
+    /// no resources has none to replace.
+    fn check_resource(name: &str, contents: &[u8]) -> Result<(), String> {
+        let _ = contents;
+        Err(format!(
+            "resources/{name} is not a file {} reads",
+            Self::INFO.model_identifier
+        ))
+    }
 }
 
 /// The model with its start values and no resources: the source of the

@@ -32,6 +32,7 @@
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
 
 pub mod instance;
+pub mod package;
 pub mod shims;
 pub mod state;
 pub mod testing;
@@ -40,6 +41,7 @@ pub mod xml;
 
 pub use fmi2::Model;
 pub use instance::{token, token_uuid, Instance};
+pub use package::package_metadata;
 
 /// Expands every FMI 3.0 function for `$model` as `#[no_mangle] pub unsafe
 /// extern "C"` items in the invoking crate (the one built as the `cdylib`),

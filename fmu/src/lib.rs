@@ -24,6 +24,9 @@ fmi2::export_fmu!(Mechanoreception);
 // The fmi3* symbols of the same model beside the fmi2* ones: one binary
 // serves the FMI 2.0 and the FMI 3.0 package.
 fmi3::export_fmu3!(Mechanoreception);
+// What fmu-build packages beside this library (the model descriptions, the
+// documentation, the default resources), read from the library itself.
+fmu_metadata::export_metadata!(fmi3::package_metadata::<Mechanoreception>);
 
 /// The estimator's C API (`capi/include/mechanoreception.h`) in the same
 /// library, so a C controller and an FMI importer can load one shared object.

@@ -300,6 +300,24 @@ impl Model for Mechanoreception {
         }
         Ok(())
     }
+
+    /// The estimator's defaults as `resources/calibration.toml`, so a user
+    /// sees in the package what a calibration file holds.
+    fn default_resources() -> Vec<(&'static str, Vec<u8>)> {
+        vec![(calibration_file::FILE_NAME, calibration_file::default_toml().into_bytes())]
+    }
+
+    /// A calibration file goes through the parser instantiation uses.
+    fn check_resource(name: &str, contents: &[u8]) -> Result<(), String> {
+        if name != calibration_file::FILE_NAME {
+            return Err(format!(
+                "resources/{name} is not a file Mechanoreception reads (it reads resources/{})",
+                calibration_file::FILE_NAME
+            ));
+        }
+        let text = std::str::from_utf8(contents).map_err(|e| format!("is not UTF-8 text: {e}"))?;
+        calibration_file::parse(text, &mut Params::<f64>::default()).map(|_| ())
+    }
 }
 
 /// The `logEvents` line for a change of the contact flags (cold: a few per grasp).

@@ -55,6 +55,9 @@ fmi2::export_fmu!(GripperPlant);
 // The fmi3* symbols of the same model beside the fmi2* ones: one binary
 // serves the FMI 2.0 and the FMI 3.0 package.
 fmi3::export_fmu3!(GripperPlant);
+// What fmu-build packages beside this library (the model descriptions, the
+// documentation, the default resources), read from the library itself.
+fmu_metadata::export_metadata!(fmi3::package_metadata::<GripperPlant>);
 
 /// `modelDescription.xml` of this FMU (checked in as `plant/modelDescription.xml`).
 pub fn model_description_xml() -> String {
