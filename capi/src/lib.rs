@@ -18,7 +18,10 @@
 //! Precision: the `mech_estimator_*` functions run the f64 estimator, the
 //! `mech_estimator_f32_*` functions the f32 one (what `mcu/` ships); both take the
 //! same f64 `mech_params`, rounded to f32 by the latter.
+//!
+//! The functions themselves are the crate `mechanoreception-capi-core`
+//! (`capi-core/`), shared with the Cortex-M library `mcu/`; this crate is
+//! the host's C library around them.
 #![cfg_attr(not(feature = "std"), no_std)]
 
-mod ffi;
-pub use ffi::*;
+pub use capi_core::*;

@@ -10,8 +10,10 @@ use std::path::Path;
 fn generate() -> String {
     let dir = Path::new(env!("CARGO_MANIFEST_DIR"));
     let config = cbindgen::Config::from_file(dir.join("cbindgen.toml")).expect("cbindgen.toml");
+    // The functions live in capi-core (shared with mcu/); the header and its
+    // configuration stay with the C library here.
     let bindings = cbindgen::Builder::new()
-        .with_crate(dir)
+        .with_crate(dir.join("../capi-core"))
         .with_config(config)
         .generate()
         .expect("cbindgen could not parse the crate");
@@ -31,7 +33,7 @@ fn committed_header_matches_the_source() {
     let committed = std::fs::read_to_string(&path).unwrap_or_default();
     assert!(
         committed == fresh,
-        "{} is out of date with capi/src/ffi.rs; regenerate it with\n  \
+        "{} is out of date with capi-core/src/ffi.rs; regenerate it with\n  \
          MECH_UPDATE_HEADER=1 cargo test -p mechanoreception-capi --test header\n\
          and commit the result",
         path.display()

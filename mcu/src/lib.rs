@@ -8,19 +8,19 @@
 //! the f64 ones are there too and are dropped by the linker's
 //! `--gc-sections` when unused.
 //!
-//! The source is `capi/src/ffi.rs`, compiled here a second time rather than
-//! depended upon: cargo builds every crate type of a dependency, and capi's
-//! own staticlib cannot link for a bare-metal target without a panic handler.
-//! Sharing the file keeps one header and one behaviour for host and MCU.
+//! The functions are the rlib `mechanoreception-capi-core` (`capi-core/`),
+//! without its `std` feature, the same crate the host's C library wraps: one
+//! header and one behaviour for host and MCU. This crate adds only what a
+//! bare-metal static library needs, the panic handler. (It cannot depend on
+//! `capi/` itself: cargo builds every crate type of a dependency, and that
+//! crate's staticlib cannot link for a bare-metal target.)
 //!
 //! The panic handler parks the core in a loop. The estimator does not panic on
 //! data (bad samples are flagged, bad parameters refused), so reaching it means
 //! a bug; a watchdog resets the controller.
 #![cfg_attr(target_os = "none", no_std)]
 
-#[path = "../../capi/src/ffi.rs"]
-mod ffi;
-pub use ffi::*;
+pub use capi_core::*;
 
 #[cfg(target_os = "none")]
 #[panic_handler]

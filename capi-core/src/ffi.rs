@@ -1,8 +1,8 @@
 //! The C-visible types and the `extern "C"` shims.
 //!
-//! One file on purpose: the no_std MCU library (`mcu/`) compiles this same
-//! source with `#[path]`, so the firmware and the host share one header and
-//! one behaviour. Everything that C can see is prefixed `mech_`.
+//! One crate on purpose: the host C library (`capi/`) and the no_std MCU
+//! library (`mcu/`) both link it, so the firmware and the host share one
+//! header and one behaviour. Everything that C can see is prefixed `mech_`.
 //!
 //! Layering (as in rust-fmi): the shims only check pointers and contain panics;
 //! [`init`], [`handle`] and the estimator do the work and never see a raw pointer
