@@ -1,13 +1,12 @@
 //! The recorded pressures of `examples/data/grasp.csv`.
 //!
 //! The file is a grasp on the default gripper simulated by the estimator's own
-//! closed-loop test plant (`estimator/tests/common`: Eq. 23 with ERRATA 8–10,
+//! closed-loop test plant (crate `mechanoreception-testplant`: Eq. 23 with ERRATA 8–10,
 //! Boyle chambers, RK4 at 50 kHz), sampled at 1 kHz with the sensor's noise
 //! (50 Pa Gaussian, `passive.noise_p*`) and 0.1 Pa quantisation, the true y and
 //! F_e alongside. Regenerate with
 //! `cargo test -p mechanoreception-capi --test data -- --ignored`.
-#[path = "../../estimator/tests/common/mod.rs"]
-mod plant;
+use mechanoreception_testplant as plant;
 
 mod csv;
 

@@ -1,6 +1,6 @@
 //! The piston area's dependence on extension, `actuator.dA_eff_dy`:
 //! F_a = A_eff(y) (P1 − P2) with A_eff(y) = A_eff + dA_eff_dy y (Eq. 25).
-mod common;
+use mechanoreception_testplant as common;
 
 use common::{boyle_p2, grasp_scenario};
 use estimator::{Estimator, Input, Output, Params};

@@ -1,7 +1,7 @@
 //! The whole estimator on a simulated gripper: linkage dynamics (Eq. 23), a Boyle
 //! passive chamber (Eq. 20), an imposed actuation pressure P1 and a known
 //! per-finger contact force on both fingers (ERRATA 10).
-mod common;
+use mechanoreception_testplant as common;
 
 use common::{boyle_p2, smooth_step, Plant};
 use estimator::kinematics::Linkage;

@@ -1,7 +1,7 @@
 //! The momentum observer against a simulated gripper (the test shape of orocos
 //! KDL's external-wrench estimator): exact θ, θ̇ at 1 kHz from an RK4 simulation
 //! of Eq. 23, a known F_e switched on at t0, the estimate checked after 5/K_O.
-mod common;
+use mechanoreception_testplant as common;
 
 use common::{smooth_step, Plant};
 use estimator::dynamics::SpringModel;

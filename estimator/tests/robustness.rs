@@ -1,5 +1,5 @@
 //! Bad samples, bad parameters, f32 against f64, state round trips.
-mod common;
+use mechanoreception_testplant as common;
 
 use common::grasp_scenario;
 use estimator::{Estimator, EstimatorState, Input, Output, Params};

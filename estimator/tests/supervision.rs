@@ -1,7 +1,7 @@
 //! The sensor supervision (`faults.*`) inside the estimator: a noisy,
 //! quantised grasp passes untouched; a stuck sensor, spikes and an offset
 //! step are flagged, and the estimate stays with the fault-free one.
-mod common;
+use mechanoreception_testplant as common;
 
 use common::grasp_scenario;
 use estimator::faults::FaultParams;

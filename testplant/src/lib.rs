@@ -1,7 +1,7 @@
 //! An in-test gripper plant: the linkage dynamics of `dynamics.rs` (Eq. 23 with
 //! ERRATA 8–10), a Boyle passive chamber and an imposed actuation, integrated
-//! with fine RK4. Shared by the integration tests.
-#![allow(dead_code)]
+//! with fine RK4. Shared by the estimator's integration tests and the C API's
+//! recorded-data test.
 
 use estimator::dynamics::SpringModel;
 use estimator::kinematics::Linkage;
