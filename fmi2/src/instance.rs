@@ -3,6 +3,7 @@
 //! [`Fmi2Result`]; the shims add the function name to the message, log it and
 //! update the state (`fmi2Error` → Error, `fmi2Fatal` → Fatal, FMI 2.0.4 §2.1.3).
 use crate::clock::SimTime;
+use crate::fmu_state::{StateHandle, StateRegistry, FMI2_NAMES};
 use crate::logging::{c_string, Log, LogFilter, Logger};
 use crate::serialize;
 use crate::state::{is_allowed, Function, State};
@@ -11,7 +12,6 @@ use crate::types::{fmi2CallbackFunctions, fmi2CoSimulation, fmi2ModelExchange, f
 use crate::variables::{Access, Causality, VarType, Variable};
 use crate::{xml, InstantiateContext, Model};
 use serde::{Deserialize, Serialize};
-use std::collections::HashSet;
 use std::ffi::CString;
 use std::path::PathBuf;
 use uuid::Uuid;
@@ -36,17 +36,6 @@ pub struct Snapshot<M: Model> {
     pub state: State,
 }
 
-/// A boxed FMU state as handed to the importer (`fmi2FMUstate`).
-///
-/// The instance that made it keeps its address in `Instance::states`, and
-/// a pointer is only dereferenced once it is found there: a state freed
-/// twice, used after `fmi2FreeFMUstate`, or made by another instance or FMU
-/// is refused without reading the memory it points to (reading a freed box
-/// to look for a magic number would itself be undefined behaviour).
-pub struct StateBox<M: Model> {
-    pub(crate) snap: Snapshot<M>,
-}
-
 /// One FMU instance. `repr(C)` keeps `magic` first for every `M`.
 #[repr(C)]
 pub struct Instance<M: Model> {
@@ -63,20 +52,9 @@ pub struct Instance<M: Model> {
     /// Keeps the strings of the last `fmi2GetString` alive, as §2.1.7 requires
     /// until the next call.
     strings: Vec<CString>,
-    /// Addresses of the live FMU states this instance made (see [`StateBox`]);
-    /// those the importer did not free are freed with the instance, since
-    /// `fmi2FreeInstance` frees "all the allocated memory" (§2.1.6).
-    states: HashSet<usize>,
-}
-
-impl<M: Model> Drop for Instance<M> {
-    fn drop(&mut self) {
-        for p in self.states.drain() {
-            // SAFETY: every address in `states` came from `Box::into_raw` of a
-            // `StateBox<M>` and was removed from the set when it was freed.
-            drop(unsafe { Box::from_raw(p as *mut StateBox<M>) });
-        }
-    }
+    /// The live FMU states this instance made (see [`crate::fmu_state`]);
+    /// those the importer did not free go with the instance.
+    states: StateRegistry<Snapshot<M>>,
 }
 
 /// Turns `fmuResourceLocation` into a folder when it is a `file:` URI
@@ -332,22 +310,21 @@ impl<M: Model> Instance<M> {
             guid: ours,
             index,
             strings: Vec::new(),
-            states: HashSet::new(),
+            states: StateRegistry::new(&FMI2_NAMES),
         }))
     }
 
-    /// The instance behind a component pointer, if it is one of ours and alive.
+    /// The instance behind a component pointer: [`crate::shims::instance`],
+    /// where the conversion lives (the shims are the only layer that holds
+    /// raw pointers). Kept here for the tests that reach an instance from
+    /// its pointer.
     ///
     /// # Safety
-    /// `c` must be NULL or a pointer returned by [`Instance::into_raw`] (for
-    /// this `M`) that has not been freed; the magic check catches most
-    /// violations but cannot make them sound.
+    /// As [`crate::shims::instance`].
+    #[doc(hidden)]
     pub unsafe fn from_raw<'a>(c: *mut libc::c_void) -> Option<&'a mut Self> {
-        let p = c as *mut Self;
-        if p.is_null() || (*p).magic != INSTANCE_MAGIC {
-            return None;
-        }
-        Some(&mut *p)
+        // SAFETY: the caller's contract is the shim's.
+        unsafe { crate::shims::instance(c) }
     }
 
     /// Hands the instance to C.
@@ -355,16 +332,15 @@ impl<M: Model> Instance<M> {
         Box::into_raw(self) as *mut libc::c_void
     }
 
-    /// `fmi2FreeInstance`.
-    ///
-    /// # Safety
-    /// As [`Instance::from_raw`]; `c` must not be used afterwards.
-    pub unsafe fn free_raw(c: *mut libc::c_void) {
-        if Self::from_raw(c).is_some() {
-            let mut b = Box::from_raw(c as *mut Self);
-            b.magic = 0;
-            drop(b);
-        }
+    /// Whether the magic of a live instance is there (the shims' check).
+    pub(crate) fn is_live(&self) -> bool {
+        self.magic == INSTANCE_MAGIC
+    }
+
+    /// Wipes the magic before the instance is freed, so that a stale pointer
+    /// to the (possibly still mapped) memory is refused by the check.
+    pub(crate) fn kill(&mut self) {
+        self.magic = 0;
     }
 
     /// The model (for tests and tools).
@@ -678,74 +654,28 @@ impl<M: Model> Instance<M> {
         self.state = s.state;
     }
 
-    /// Checks an FMU-state pointer and returns the state behind it.
-    ///
-    /// # Safety
-    /// Sound for any pointer value: only addresses this instance made and has
-    /// not freed are dereferenced.
-    pub unsafe fn state_box<'a>(&self, p: *mut libc::c_void) -> Fmi2Result<&'a mut StateBox<M>> {
-        if p.is_null() {
-            return Err(Fmi2Error::error("FMUstate is NULL"));
-        }
-        if !self.states.contains(&(p as usize)) {
-            return Err(Fmi2Error::error(format!(
-                "FMUstate {p:p} is not a live state of this instance: already freed, \
-                 or made by another instance or another FMU (pass states between instances \
-                 with fmi2SerializeFMUstate / fmi2DeSerializeFMUstate)"
-            )));
-        }
-        Ok(&mut *(p as *mut StateBox<M>))
-    }
-
-    /// Boxes a new state and records it as this instance's.
-    fn new_state(&mut self, snap: Snapshot<M>) -> *mut libc::c_void {
-        let p = Box::into_raw(Box::new(StateBox { snap })) as *mut libc::c_void;
-        self.states.insert(p as usize);
-        p
-    }
-
-    /// `fmi2GetFMUstate`: a new boxed copy, or an overwrite of `existing`
-    /// (which §2.1.8 allows the importer to pass back for reuse).
-    ///
-    /// # Safety
-    /// As [`Instance::state_box`] for a non-NULL `existing`.
-    pub unsafe fn get_fmu_state(
-        &mut self,
-        existing: *mut libc::c_void,
-    ) -> Fmi2Result<*mut libc::c_void> {
+    /// `fmi2GetFMUstate`: a new state, or an overwrite of `existing` (which
+    /// §2.1.8 allows the importer to pass back for reuse).
+    pub fn get_fmu_state(&mut self, existing: Option<StateHandle>) -> Fmi2Result<StateHandle> {
         self.check(Function::GetFMUstate)?;
         let snap = self.snapshot();
-        if existing.is_null() {
-            Ok(self.new_state(snap))
-        } else {
-            self.state_box(existing)?.snap = snap;
-            Ok(existing)
-        }
+        self.states.store(existing, snap)
     }
 
     /// `fmi2SetFMUstate`.
-    ///
-    /// # Safety
-    /// As [`Instance::state_box`].
-    pub unsafe fn set_fmu_state(&mut self, p: *mut libc::c_void) -> Fmi2Result {
+    pub fn set_fmu_state(&mut self, h: Option<StateHandle>) -> Fmi2Result {
         self.check(Function::SetFMUstate)?;
-        let snap = self.state_box(p)?.snap.clone();
+        let snap = self.states.get(h)?.clone();
         self.restore(&snap);
         Ok(Fmi2Res::Ok)
     }
 
-    /// `fmi2FreeFMUstate`.
-    ///
-    /// # Safety
-    /// As [`Instance::state_box`]; `p` must not be used afterwards.
-    pub unsafe fn free_fmu_state(&mut self, p: *mut libc::c_void) -> Fmi2Result {
+    /// `fmi2FreeFMUstate` (NULL is a no-op).
+    pub fn free_fmu_state(&mut self, h: Option<StateHandle>) -> Fmi2Result {
         self.check(Function::FreeFMUstate)?;
-        if p.is_null() {
-            return Ok(Fmi2Res::Ok);
+        if let Some(h) = h {
+            self.states.remove(h)?;
         }
-        self.state_box(p)?;
-        self.states.remove(&(p as usize));
-        drop(Box::from_raw(p as *mut StateBox<M>));
         Ok(Fmi2Res::Ok)
     }
 
@@ -756,26 +686,16 @@ impl<M: Model> Instance<M> {
     }
 
     /// `fmi2SerializedFMUstateSize`.
-    ///
-    /// # Safety
-    /// As [`Instance::state_box`].
-    pub unsafe fn serialized_size(&mut self, p: *mut libc::c_void) -> Fmi2Result<usize> {
+    pub fn serialized_size(&mut self, h: Option<StateHandle>) -> Fmi2Result<usize> {
         self.check(Function::SerializedFMUstateSize)?;
-        let snap = &self.state_box(p)?.snap;
+        let snap = self.states.get(h)?;
         Ok(self.encode(snap)?.len())
     }
 
     /// `fmi2SerializeFMUstate` into a buffer of exactly the announced size.
-    ///
-    /// # Safety
-    /// As [`Instance::state_box`].
-    pub unsafe fn serialize_fmu_state(
-        &mut self,
-        p: *mut libc::c_void,
-        out: &mut [u8],
-    ) -> Fmi2Result {
+    pub fn serialize_fmu_state(&mut self, h: Option<StateHandle>, out: &mut [u8]) -> Fmi2Result {
         self.check(Function::SerializeFMUstate)?;
-        let snap = &self.state_box(p)?.snap;
+        let snap = self.states.get(h)?;
         let blob = self.encode(snap)?;
         if out.len() != blob.len() {
             return Err(Fmi2Error::error(format!(
@@ -789,15 +709,12 @@ impl<M: Model> Instance<M> {
     }
 
     /// `fmi2DeSerializeFMUstate`: checks the envelope, decodes the payload and
-    /// returns a new boxed state (or overwrites `existing`).
-    ///
-    /// # Safety
-    /// As [`Instance::state_box`] for a non-NULL `existing`.
-    pub unsafe fn deserialize_fmu_state(
+    /// returns a new state (or overwrites `existing`).
+    pub fn deserialize_fmu_state(
         &mut self,
         blob: &[u8],
-        existing: *mut libc::c_void,
-    ) -> Fmi2Result<*mut libc::c_void> {
+        existing: Option<StateHandle>,
+    ) -> Fmi2Result<StateHandle> {
         self.check(Function::DeSerializeFMUstate)?;
         let payload = serialize::decode(&self.guid, blob).map_err(Fmi2Error::Error)?;
         let (snap, rest): (Snapshot<M>, &[u8]) =
@@ -813,12 +730,7 @@ impl<M: Model> Instance<M> {
                 rest.len()
             )));
         }
-        if existing.is_null() {
-            Ok(self.new_state(snap))
-        } else {
-            self.state_box(existing)?.snap = snap;
-            Ok(existing)
-        }
+        self.states.store(existing, snap)
     }
 
     /// Refuses a capability this layer does not have, saying why.

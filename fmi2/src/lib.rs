@@ -58,15 +58,22 @@
 
 // `!(x >= min)` is used on purpose: NaN must fail every check.
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
+// Every unsafe operation, even inside an `unsafe fn`, sits in its own
+// `unsafe` block with the reason it is sound.
+#![deny(unsafe_op_in_unsafe_fn)]
 
 pub mod clock;
 pub mod docs;
+pub mod fmu_state;
 pub mod instance;
 pub mod logging;
 pub mod serialize;
 pub mod shims;
 pub mod state;
 pub mod status;
+// Test support, built on raw pointers throughout; it is leaving the library
+// (issue 15), so it is exempt from the lint until then.
+#[allow(unsafe_op_in_unsafe_fn)]
 pub mod testing;
 pub mod types;
 pub mod variables;

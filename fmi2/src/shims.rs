@@ -11,8 +11,22 @@
 //!
 //! [`export_fmu!`](crate::export_fmu) expands the `#[no_mangle] extern "C"`
 //! functions that call these.
+//!
+//! ## Safety
+//!
+//! Every `pub unsafe fn` here has the contract of the FMI function it
+//! implements (FMI 2.0.4 §2.1): each pointer argument is NULL or valid for the
+//! length the call gives, strings are NUL-terminated, and the instance is
+//! one this layer made and has not freed (checked by its magic, which
+//! catches most violations but cannot make them sound). Under that contract
+//! each shim's body is at most one `unsafe` block that only hands the pointers to
+//! the helpers [`instance`], `slice`, `slice_mut`, `out_ptr` and `opt_str`;
+//! they hold the unsafe operations, each with its reason. Below the shims
+//! nothing sees a raw pointer: [`Instance`] is safe code, and an FMU state
+//! travels as a checked `StateHandle` (`fmi2::fmu_state`).
 #![allow(clippy::missing_safety_doc)]
 
+use crate::fmu_state::StateHandle;
 use crate::instance::Instance;
 use crate::logging::LOG_STATUS_FATAL;
 use crate::state::Function;
@@ -35,13 +49,45 @@ fn panic_text(p: &(dyn Any + Send)) -> String {
     }
 }
 
+/// The instance behind a component pointer, if it is one of ours and alive.
+///
+/// # Safety
+/// `c` must be NULL or a pointer returned by [`Instance::into_raw`] (for
+/// this `M`) that has not been freed; the magic check catches most
+/// violations but cannot make them sound.
+pub unsafe fn instance<'a, M: Model>(c: *mut libc::c_void) -> Option<&'a mut Instance<M>> {
+    // SAFETY: the caller's contract: NULL or a live `Instance<M>`, whose
+    // first field (`repr(C)`) is the magic.
+    let inst = unsafe { (c as *mut Instance<M>).as_mut()? };
+    inst.is_live().then_some(inst)
+}
+
+/// `fmi2FreeInstance` / `fmi3FreeInstance`: frees the instance behind `c`
+/// (all its FMU states with it); anything else is ignored.
+///
+/// # Safety
+/// As [`instance`]; `c` must not be used afterwards.
+pub unsafe fn free_raw<M: Model>(c: *mut libc::c_void) {
+    // SAFETY: the caller's contract.
+    if let Some(inst) = unsafe { instance::<M>(c) } {
+        inst.kill();
+        // SAFETY: a live instance came from `Box::into_raw` in `into_raw`,
+        // and is freed once: its magic is gone now.
+        drop(unsafe { Box::from_raw(c as *mut Instance<M>) });
+    }
+}
+
 /// Runs `f` on the instance behind `c` with panic containment.
+///
+/// # Safety
+/// As [`instance`].
 unsafe fn call<M: Model>(
     c: fmi2Component,
     fname: &'static str,
     f: impl FnOnce(&mut Instance<M>) -> Fmi2Result,
 ) -> fmi2Status {
-    let Some(inst) = Instance::<M>::from_raw(c) else {
+    // SAFETY: the caller's contract.
+    let Some(inst) = (unsafe { instance::<M>(c) }) else {
         // No instance, hence no logger to report through.
         eprintln!(
             "{fname}: invalid fmi2Component {c:p} (NULL, freed, or not a {} instance)",
@@ -49,14 +95,14 @@ unsafe fn call<M: Model>(
         );
         return fmi2Status::fmi2Error;
     };
-    let p: *mut Instance<M> = inst;
+    // The closure borrows the instance only while it runs, so the panic
+    // branch below can reach it again.
     match catch_unwind(AssertUnwindSafe(|| {
-        let r = f(&mut *p);
-        (*p).finish(fname, r)
+        let r = f(&mut *inst);
+        inst.finish(fname, r)
     })) {
         Ok(status) => status,
         Err(payload) => {
-            let inst = &mut *p;
             inst.state = crate::state::State::Fatal;
             let msg = format!("{fname}: the model panicked: {}", panic_text(&*payload));
             inst.logger
@@ -72,7 +118,9 @@ unsafe fn slice<'a, T>(p: *const T, n: usize, what: &str) -> Fmi2Result<&'a [T]>
     } else if p.is_null() {
         Err(Fmi2Error::error(format!("{what} is NULL but nvr = {n}")))
     } else {
-        Ok(std::slice::from_raw_parts(p, n))
+        // SAFETY: the caller's contract: a non-NULL `p` points to `n`
+        // valid elements that outlive `'a`.
+        Ok(unsafe { std::slice::from_raw_parts(p, n) })
     }
 }
 
@@ -82,13 +130,16 @@ unsafe fn slice_mut<'a, T>(p: *mut T, n: usize, what: &str) -> Fmi2Result<&'a mu
     } else if p.is_null() {
         Err(Fmi2Error::error(format!("{what} is NULL but nvr = {n}")))
     } else {
-        Ok(std::slice::from_raw_parts_mut(p, n))
+        // SAFETY: the caller's contract: a non-NULL `p` points to `n`
+        // valid elements that outlive `'a`.
+        Ok(unsafe { std::slice::from_raw_parts_mut(p, n) })
     }
 }
 
 unsafe fn out_ptr<'a, T>(p: *mut T, what: &str) -> Fmi2Result<&'a mut T> {
-    p.as_mut()
-        .ok_or_else(|| Fmi2Error::error(format!("{what} is NULL")))
+    // SAFETY: the caller's contract: `p` is NULL or points to a writable `T`
+    // that outlives `'a`.
+    unsafe { p.as_mut() }.ok_or_else(|| Fmi2Error::error(format!("{what} is NULL")))
 }
 
 /// A C string as `&str`; `None` for NULL.
@@ -96,7 +147,9 @@ unsafe fn opt_str<'a>(s: *const c_char, what: &str) -> Fmi2Result<Option<&'a str
     if s.is_null() {
         return Ok(None);
     }
-    CStr::from_ptr(s)
+    // SAFETY: the caller's contract: a non-NULL `s` is a NUL-terminated
+    // string that outlives `'a`.
+    unsafe { CStr::from_ptr(s) }
         .to_str()
         .map(Some)
         .map_err(|_| Fmi2Error::error(format!("{what} is not valid UTF-8")))
@@ -104,7 +157,8 @@ unsafe fn opt_str<'a>(s: *const c_char, what: &str) -> Fmi2Result<Option<&'a str
 
 /// `value[k]` of `fmi2SetString` as text: NULL and invalid UTF-8 are errors.
 unsafe fn string_value<'a>(p: fmi2String, k: usize) -> Fmi2Result<&'a str> {
-    match opt_str(p, "a string value")? {
+    // SAFETY: the caller's contract, which is `opt_str`'s.
+    match unsafe { opt_str(p, "a string value") }? {
         Some(s) => Ok(s),
         None => Err(Fmi2Error::error(format!("value[{k}] is NULL"))),
     }
@@ -127,7 +181,8 @@ pub unsafe fn instantiate<M: Model>(
     _visible: fmi2Boolean,
     logging_on: fmi2Boolean,
 ) -> fmi2Component {
-    catch_unwind(AssertUnwindSafe(|| {
+    unsafe {
+        catch_unwind(AssertUnwindSafe(|| {
         let Some(cb) = functions.as_ref() else {
             eprintln!("fmi2Instantiate: functions (fmi2CallbackFunctions*) is NULL; no logger to report through");
             return ptr::null_mut();
@@ -168,10 +223,13 @@ pub unsafe fn instantiate<M: Model>(
         eprintln!("fmi2Instantiate: the model panicked: {}", panic_text(&*p));
         ptr::null_mut()
     })
+    }
 }
 
 pub unsafe fn free_instance<M: Model>(c: fmi2Component) {
-    let _ = catch_unwind(AssertUnwindSafe(|| Instance::<M>::free_raw(c)));
+    unsafe {
+        let _ = catch_unwind(AssertUnwindSafe(|| free_raw::<M>(c)));
+    }
 }
 
 pub unsafe fn set_debug_logging<M: Model>(
@@ -180,17 +238,19 @@ pub unsafe fn set_debug_logging<M: Model>(
     n: size_t,
     categories: *const fmi2String,
 ) -> fmi2Status {
-    call::<M>(c, "fmi2SetDebugLogging", |i| {
-        let ptrs = slice(categories, n, "categories[]")?;
-        let mut names = Vec::with_capacity(n);
-        for (k, p) in ptrs.iter().enumerate() {
-            match opt_str(*p, "a category")? {
-                Some(s) => names.push(s),
-                None => return Err(Fmi2Error::error(format!("categories[{k}] is NULL"))),
+    unsafe {
+        call::<M>(c, "fmi2SetDebugLogging", |i| {
+            let ptrs = slice(categories, n, "categories[]")?;
+            let mut names = Vec::with_capacity(n);
+            for (k, p) in ptrs.iter().enumerate() {
+                match opt_str(*p, "a category")? {
+                    Some(s) => names.push(s),
+                    None => return Err(Fmi2Error::error(format!("categories[{k}] is NULL"))),
+                }
             }
-        }
-        i.set_debug_logging(logging_on != fmi2False, &names)
-    })
+            i.set_debug_logging(logging_on != fmi2False, &names)
+        })
+    }
 }
 
 pub unsafe fn setup_experiment<M: Model>(
@@ -201,29 +261,35 @@ pub unsafe fn setup_experiment<M: Model>(
     stop_time_defined: fmi2Boolean,
     stop_time: fmi2Real,
 ) -> fmi2Status {
-    call::<M>(c, "fmi2SetupExperiment", |i| {
-        i.setup_experiment(
-            start_time,
-            (stop_time_defined != fmi2False).then_some(stop_time),
-        )
-    })
+    unsafe {
+        call::<M>(c, "fmi2SetupExperiment", |i| {
+            i.setup_experiment(
+                start_time,
+                (stop_time_defined != fmi2False).then_some(stop_time),
+            )
+        })
+    }
 }
 
 pub unsafe fn enter_initialization_mode<M: Model>(c: fmi2Component) -> fmi2Status {
-    call::<M>(c, "fmi2EnterInitializationMode", |i| {
-        i.enter_initialization_mode()
-    })
+    unsafe {
+        call::<M>(c, "fmi2EnterInitializationMode", |i| {
+            i.enter_initialization_mode()
+        })
+    }
 }
 pub unsafe fn exit_initialization_mode<M: Model>(c: fmi2Component) -> fmi2Status {
-    call::<M>(c, "fmi2ExitInitializationMode", |i| {
-        i.exit_initialization_mode()
-    })
+    unsafe {
+        call::<M>(c, "fmi2ExitInitializationMode", |i| {
+            i.exit_initialization_mode()
+        })
+    }
 }
 pub unsafe fn terminate<M: Model>(c: fmi2Component) -> fmi2Status {
-    call::<M>(c, "fmi2Terminate", |i| i.terminate())
+    unsafe { call::<M>(c, "fmi2Terminate", |i| i.terminate()) }
 }
 pub unsafe fn reset<M: Model>(c: fmi2Component) -> fmi2Status {
-    call::<M>(c, "fmi2Reset", |i| i.reset())
+    unsafe { call::<M>(c, "fmi2Reset", |i| i.reset()) }
 }
 
 pub unsafe fn get_real<M: Model>(
@@ -232,9 +298,11 @@ pub unsafe fn get_real<M: Model>(
     n: size_t,
     value: *mut fmi2Real,
 ) -> fmi2Status {
-    call::<M>(c, "fmi2GetReal", |i| {
-        i.get_real(slice(vr, n, "vr[]")?, slice_mut(value, n, "value[]")?)
-    })
+    unsafe {
+        call::<M>(c, "fmi2GetReal", |i| {
+            i.get_real(slice(vr, n, "vr[]")?, slice_mut(value, n, "value[]")?)
+        })
+    }
 }
 pub unsafe fn get_integer<M: Model>(
     c: fmi2Component,
@@ -242,9 +310,11 @@ pub unsafe fn get_integer<M: Model>(
     n: size_t,
     value: *mut fmi2Integer,
 ) -> fmi2Status {
-    call::<M>(c, "fmi2GetInteger", |i| {
-        i.get_integer(slice(vr, n, "vr[]")?, slice_mut(value, n, "value[]")?)
-    })
+    unsafe {
+        call::<M>(c, "fmi2GetInteger", |i| {
+            i.get_integer(slice(vr, n, "vr[]")?, slice_mut(value, n, "value[]")?)
+        })
+    }
 }
 pub unsafe fn get_boolean<M: Model>(
     c: fmi2Component,
@@ -252,9 +322,11 @@ pub unsafe fn get_boolean<M: Model>(
     n: size_t,
     value: *mut fmi2Boolean,
 ) -> fmi2Status {
-    call::<M>(c, "fmi2GetBoolean", |i| {
-        i.get_boolean(slice(vr, n, "vr[]")?, slice_mut(value, n, "value[]")?)
-    })
+    unsafe {
+        call::<M>(c, "fmi2GetBoolean", |i| {
+            i.get_boolean(slice(vr, n, "vr[]")?, slice_mut(value, n, "value[]")?)
+        })
+    }
 }
 pub unsafe fn get_string<M: Model>(
     c: fmi2Component,
@@ -262,9 +334,11 @@ pub unsafe fn get_string<M: Model>(
     n: size_t,
     value: *mut fmi2String,
 ) -> fmi2Status {
-    call::<M>(c, "fmi2GetString", |i| {
-        i.get_string(slice(vr, n, "vr[]")?, slice_mut(value, n, "value[]")?)
-    })
+    unsafe {
+        call::<M>(c, "fmi2GetString", |i| {
+            i.get_string(slice(vr, n, "vr[]")?, slice_mut(value, n, "value[]")?)
+        })
+    }
 }
 
 pub unsafe fn set_real<M: Model>(
@@ -273,9 +347,11 @@ pub unsafe fn set_real<M: Model>(
     n: size_t,
     value: *const fmi2Real,
 ) -> fmi2Status {
-    call::<M>(c, "fmi2SetReal", |i| {
-        i.set(slice(vr, n, "vr[]")?, slice(value, n, "value[]")?)
-    })
+    unsafe {
+        call::<M>(c, "fmi2SetReal", |i| {
+            i.set(slice(vr, n, "vr[]")?, slice(value, n, "value[]")?)
+        })
+    }
 }
 pub unsafe fn set_integer<M: Model>(
     c: fmi2Component,
@@ -283,9 +359,11 @@ pub unsafe fn set_integer<M: Model>(
     n: size_t,
     value: *const fmi2Integer,
 ) -> fmi2Status {
-    call::<M>(c, "fmi2SetInteger", |i| {
-        i.set(slice(vr, n, "vr[]")?, slice(value, n, "value[]")?)
-    })
+    unsafe {
+        call::<M>(c, "fmi2SetInteger", |i| {
+            i.set(slice(vr, n, "vr[]")?, slice(value, n, "value[]")?)
+        })
+    }
 }
 pub unsafe fn set_boolean<M: Model>(
     c: fmi2Component,
@@ -293,10 +371,12 @@ pub unsafe fn set_boolean<M: Model>(
     n: size_t,
     value: *const fmi2Boolean,
 ) -> fmi2Status {
-    call::<M>(c, "fmi2SetBoolean", |i| {
-        let vals = slice(value, n, "value[]")?;
-        i.set_mapped(slice(vr, n, "vr[]")?, vals, |b| Ok(b != fmi2False))
-    })
+    unsafe {
+        call::<M>(c, "fmi2SetBoolean", |i| {
+            let vals = slice(value, n, "value[]")?;
+            i.set_mapped(slice(vr, n, "vr[]")?, vals, |b| Ok(b != fmi2False))
+        })
+    }
 }
 pub unsafe fn set_string<M: Model>(
     c: fmi2Component,
@@ -304,48 +384,60 @@ pub unsafe fn set_string<M: Model>(
     n: size_t,
     value: *const fmi2String,
 ) -> fmi2Status {
-    call::<M>(c, "fmi2SetString", |i| {
-        let vals = slice(value, n, "value[]")?;
-        // Every string is checked before the references, as the message
-        // order has always been; `set_mapped` then reads them again in place.
-        for (k, p) in vals.iter().enumerate() {
-            string_value(*p, k)?;
-        }
-        // (So the position in this closure's error text is never shown.)
-        i.set_mapped(slice(vr, n, "vr[]")?, vals, |p| string_value(p, 0))
-    })
+    unsafe {
+        call::<M>(c, "fmi2SetString", |i| {
+            let vals = slice(value, n, "value[]")?;
+            // Every string is checked before the references, as the message
+            // order has always been; `set_mapped` then reads them again in place.
+            for (k, p) in vals.iter().enumerate() {
+                string_value(*p, k)?;
+            }
+            // (So the position in this closure's error text is never shown.)
+            i.set_mapped(slice(vr, n, "vr[]")?, vals, |p| string_value(p, 0))
+        })
+    }
 }
 
 pub unsafe fn get_fmu_state<M: Model>(c: fmi2Component, state: *mut fmi2FMUstate) -> fmi2Status {
-    call::<M>(c, "fmi2GetFMUstate", |i| {
-        let slot = out_ptr(state, "FMUstate (fmi2FMUstate*)")?;
-        *slot = i.get_fmu_state(*slot)?;
-        Ok(Fmi2Res::Ok)
-    })
+    unsafe {
+        call::<M>(c, "fmi2GetFMUstate", |i| {
+            let slot = out_ptr(state, "FMUstate (fmi2FMUstate*)")?;
+            *slot = i.get_fmu_state(StateHandle::from_ptr(*slot))?.as_ptr();
+            Ok(Fmi2Res::Ok)
+        })
+    }
 }
 pub unsafe fn set_fmu_state<M: Model>(c: fmi2Component, state: fmi2FMUstate) -> fmi2Status {
-    call::<M>(c, "fmi2SetFMUstate", |i| i.set_fmu_state(state))
+    unsafe {
+        call::<M>(c, "fmi2SetFMUstate", |i| {
+            i.set_fmu_state(StateHandle::from_ptr(state))
+        })
+    }
 }
 pub unsafe fn free_fmu_state<M: Model>(c: fmi2Component, state: *mut fmi2FMUstate) -> fmi2Status {
-    call::<M>(c, "fmi2FreeFMUstate", |i| {
-        let Some(slot) = state.as_mut() else {
-            return Ok(Fmi2Res::Ok);
-        };
-        let r = i.free_fmu_state(*slot)?;
-        *slot = ptr::null_mut();
-        Ok(r)
-    })
+    unsafe {
+        call::<M>(c, "fmi2FreeFMUstate", |i| {
+            let Some(slot) = state.as_mut() else {
+                return Ok(Fmi2Res::Ok);
+            };
+            let r = i.free_fmu_state(StateHandle::from_ptr(*slot))?;
+            *slot = ptr::null_mut();
+            Ok(r)
+        })
+    }
 }
 pub unsafe fn serialized_fmu_state_size<M: Model>(
     c: fmi2Component,
     state: fmi2FMUstate,
     size: *mut size_t,
 ) -> fmi2Status {
-    call::<M>(c, "fmi2SerializedFMUstateSize", |i| {
-        let out = out_ptr(size, "size (size_t*)")?;
-        *out = i.serialized_size(state)?;
-        Ok(Fmi2Res::Ok)
-    })
+    unsafe {
+        call::<M>(c, "fmi2SerializedFMUstateSize", |i| {
+            let out = out_ptr(size, "size (size_t*)")?;
+            *out = i.serialized_size(StateHandle::from_ptr(state))?;
+            Ok(Fmi2Res::Ok)
+        })
+    }
 }
 pub unsafe fn serialize_fmu_state<M: Model>(
     c: fmi2Component,
@@ -353,10 +445,12 @@ pub unsafe fn serialize_fmu_state<M: Model>(
     bytes: *mut fmi2Byte,
     size: size_t,
 ) -> fmi2Status {
-    call::<M>(c, "fmi2SerializeFMUstate", |i| {
-        let out = slice_mut(bytes as *mut u8, size, "serializedState[]")?;
-        i.serialize_fmu_state(state, out)
-    })
+    unsafe {
+        call::<M>(c, "fmi2SerializeFMUstate", |i| {
+            let out = slice_mut(bytes as *mut u8, size, "serializedState[]")?;
+            i.serialize_fmu_state(StateHandle::from_ptr(state), out)
+        })
+    }
 }
 pub unsafe fn de_serialize_fmu_state<M: Model>(
     c: fmi2Component,
@@ -364,12 +458,16 @@ pub unsafe fn de_serialize_fmu_state<M: Model>(
     size: size_t,
     state: *mut fmi2FMUstate,
 ) -> fmi2Status {
-    call::<M>(c, "fmi2DeSerializeFMUstate", |i| {
-        let blob = slice(bytes as *const u8, size, "serializedState[]")?;
-        let slot = out_ptr(state, "FMUstate (fmi2FMUstate*)")?;
-        *slot = i.deserialize_fmu_state(blob, *slot)?;
-        Ok(Fmi2Res::Ok)
-    })
+    unsafe {
+        call::<M>(c, "fmi2DeSerializeFMUstate", |i| {
+            let blob = slice(bytes as *const u8, size, "serializedState[]")?;
+            let slot = out_ptr(state, "FMUstate (fmi2FMUstate*)")?;
+            *slot = i
+                .deserialize_fmu_state(blob, StateHandle::from_ptr(*slot))?
+                .as_ptr();
+            Ok(Fmi2Res::Ok)
+        })
+    }
 }
 
 pub unsafe fn get_directional_derivative<M: Model>(
@@ -381,12 +479,14 @@ pub unsafe fn get_directional_derivative<M: Model>(
     _dv_known: *const fmi2Real,
     _dv_unknown: *mut fmi2Real,
 ) -> fmi2Status {
-    call::<M>(c, "fmi2GetDirectionalDerivative", |i| {
-        i.unsupported(
+    unsafe {
+        call::<M>(c, "fmi2GetDirectionalDerivative", |i| {
+            i.unsupported(
             Function::GetDirectionalDerivative,
             "directional derivatives are not provided (providesDirectionalDerivative=\"false\")",
         )
-    })
+        })
+    }
 }
 pub unsafe fn set_real_input_derivatives<M: Model>(
     c: fmi2Component,
@@ -395,12 +495,14 @@ pub unsafe fn set_real_input_derivatives<M: Model>(
     _order: *const fmi2Integer,
     _value: *const fmi2Real,
 ) -> fmi2Status {
-    call::<M>(c, "fmi2SetRealInputDerivatives", |i| {
-        i.unsupported(
+    unsafe {
+        call::<M>(c, "fmi2SetRealInputDerivatives", |i| {
+            i.unsupported(
             Function::SetRealInputDerivatives,
             "input derivatives are not used: inputs are held constant over a step (canInterpolateInputs=\"false\")",
         )
-    })
+        })
+    }
 }
 pub unsafe fn get_real_output_derivatives<M: Model>(
     c: fmi2Component,
@@ -409,12 +511,14 @@ pub unsafe fn get_real_output_derivatives<M: Model>(
     _order: *const fmi2Integer,
     _value: *mut fmi2Real,
 ) -> fmi2Status {
-    call::<M>(c, "fmi2GetRealOutputDerivatives", |i| {
-        i.unsupported(
-            Function::GetRealOutputDerivatives,
-            "output derivatives are not provided (maxOutputDerivativeOrder=\"0\")",
-        )
-    })
+    unsafe {
+        call::<M>(c, "fmi2GetRealOutputDerivatives", |i| {
+            i.unsupported(
+                Function::GetRealOutputDerivatives,
+                "output derivatives are not provided (maxOutputDerivativeOrder=\"0\")",
+            )
+        })
+    }
 }
 
 pub unsafe fn do_step<M: Model>(
@@ -423,12 +527,14 @@ pub unsafe fn do_step<M: Model>(
     h: fmi2Real,
     _no_set_prior: fmi2Boolean,
 ) -> fmi2Status {
-    call::<M>(c, "fmi2DoStep", |i| i.do_step(t, h))
+    unsafe { call::<M>(c, "fmi2DoStep", |i| i.do_step(t, h)) }
 }
 pub unsafe fn cancel_step<M: Model>(c: fmi2Component) -> fmi2Status {
-    call::<M>(c, "fmi2CancelStep", |i| {
-        i.unsupported(Function::CancelStep, "fmi2DoStep runs synchronously (canRunAsynchronuously=\"false\"); there is no step to cancel")
-    })
+    unsafe {
+        call::<M>(c, "fmi2CancelStep", |i| {
+            i.unsupported(Function::CancelStep, "fmi2DoStep runs synchronously (canRunAsynchronuously=\"false\"); there is no step to cancel")
+        })
+    }
 }
 
 fn kind_name(k: c_int) -> String {
@@ -463,64 +569,74 @@ fn no_such_status(i: &Instance<impl Model>, getter: &str, k: c_int) -> Fmi2Resul
 }
 
 pub unsafe fn get_status<M: Model>(c: fmi2Component, k: c_int, value: *mut c_int) -> fmi2Status {
-    call::<M>(c, "fmi2GetStatus", |i| {
-        let _ = out_ptr(value, "value (fmi2Status*)")?;
-        no_such_status(i, "fmi2GetStatus", k)
-    })
+    unsafe {
+        call::<M>(c, "fmi2GetStatus", |i| {
+            let _ = out_ptr(value, "value (fmi2Status*)")?;
+            no_such_status(i, "fmi2GetStatus", k)
+        })
+    }
 }
 pub unsafe fn get_real_status<M: Model>(
     c: fmi2Component,
     k: c_int,
     value: *mut fmi2Real,
 ) -> fmi2Status {
-    call::<M>(c, "fmi2GetRealStatus", |i| {
-        let out = out_ptr(value, "value (fmi2Real*)")?;
-        if k == fmi2LastSuccessfulTime {
-            *out = i.last_successful_time()?;
-            Ok(Fmi2Res::Ok)
-        } else {
-            no_such_status(i, "fmi2GetRealStatus", k)
-        }
-    })
+    unsafe {
+        call::<M>(c, "fmi2GetRealStatus", |i| {
+            let out = out_ptr(value, "value (fmi2Real*)")?;
+            if k == fmi2LastSuccessfulTime {
+                *out = i.last_successful_time()?;
+                Ok(Fmi2Res::Ok)
+            } else {
+                no_such_status(i, "fmi2GetRealStatus", k)
+            }
+        })
+    }
 }
 pub unsafe fn get_integer_status<M: Model>(
     c: fmi2Component,
     k: c_int,
     value: *mut fmi2Integer,
 ) -> fmi2Status {
-    call::<M>(c, "fmi2GetIntegerStatus", |i| {
-        let _ = out_ptr(value, "value (fmi2Integer*)")?;
-        no_such_status(i, "fmi2GetIntegerStatus", k)
-    })
+    unsafe {
+        call::<M>(c, "fmi2GetIntegerStatus", |i| {
+            let _ = out_ptr(value, "value (fmi2Integer*)")?;
+            no_such_status(i, "fmi2GetIntegerStatus", k)
+        })
+    }
 }
 pub unsafe fn get_boolean_status<M: Model>(
     c: fmi2Component,
     k: c_int,
     value: *mut fmi2Boolean,
 ) -> fmi2Status {
-    call::<M>(c, "fmi2GetBooleanStatus", |i| {
-        let out = out_ptr(value, "value (fmi2Boolean*)")?;
-        if k == fmi2Terminated {
-            *out = if i.wants_to_terminate()? {
-                fmi2True
+    unsafe {
+        call::<M>(c, "fmi2GetBooleanStatus", |i| {
+            let out = out_ptr(value, "value (fmi2Boolean*)")?;
+            if k == fmi2Terminated {
+                *out = if i.wants_to_terminate()? {
+                    fmi2True
+                } else {
+                    fmi2False
+                };
+                Ok(Fmi2Res::Ok)
             } else {
-                fmi2False
-            };
-            Ok(Fmi2Res::Ok)
-        } else {
-            no_such_status(i, "fmi2GetBooleanStatus", k)
-        }
-    })
+                no_such_status(i, "fmi2GetBooleanStatus", k)
+            }
+        })
+    }
 }
 pub unsafe fn get_string_status<M: Model>(
     c: fmi2Component,
     k: c_int,
     value: *mut fmi2String,
 ) -> fmi2Status {
-    call::<M>(c, "fmi2GetStringStatus", |i| {
-        let _ = out_ptr(value, "value (fmi2String*)")?;
-        no_such_status(i, "fmi2GetStringStatus", k)
-    })
+    unsafe {
+        call::<M>(c, "fmi2GetStringStatus", |i| {
+            let _ = out_ptr(value, "value (fmi2String*)")?;
+            no_such_status(i, "fmi2GetStringStatus", k)
+        })
+    }
 }
 
 /// Expands the 33 FMI 2.0 Co-Simulation functions for `$model` as

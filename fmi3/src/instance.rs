@@ -20,7 +20,7 @@ use fmi2::types::fmi2Status;
 use fmi2::variables::{Access, Causality, VarType, Variable};
 use fmi2::{serialize, Fmi2Error, Fmi2Res, Fmi2Result, InstantiateContext, Log, Model};
 use serde::{Deserialize, Serialize};
-use std::collections::HashSet;
+use fmi2::fmu_state::{StateHandle, StateNames, StateRegistry};
 use std::ffi::CString;
 use std::path::PathBuf;
 use uuid::Uuid;
@@ -99,14 +99,13 @@ pub struct Snapshot<M: Model> {
     pub state: State,
 }
 
-/// A boxed FMU state as handed to the importer (`fmi3FMUState`). As in the
-/// FMI 2.0 layer, a pointer is only dereferenced once it is found among the
-/// live states the instance made, so a state freed twice, used after
-/// `fmi3FreeFMUState`, or made by another instance is refused without
-/// reading the memory it points to.
-pub struct StateBox<M: Model> {
-    pub(crate) snap: Snapshot<M>,
-}
+/// How FMI 3.0 names the FMU state and its transfer functions, for the
+/// messages of the shared registry (`fmi2::fmu_state`).
+pub const FMI3_NAMES: StateNames = StateNames {
+    state: "FMUState",
+    serialize: "fmi3SerializeFMUState",
+    deserialize: "fmi3DeserializeFMUState",
+};
 
 /// What `fmi3InstantiateCoSimulation` passes, after the shim checked it.
 pub struct InstantiateArgs<'a> {
@@ -136,18 +135,9 @@ pub struct Instance<M: Model> {
     time_vr: u32,
     /// Keeps the strings of the last `fmi3GetString` alive until the next call.
     strings: Vec<CString>,
-    /// Addresses of the live FMU states this instance made; freed with it.
-    states: HashSet<usize>,
-}
-
-impl<M: Model> Drop for Instance<M> {
-    fn drop(&mut self) {
-        for p in self.states.drain() {
-            // SAFETY: every address in `states` came from `Box::into_raw` of a
-            // `StateBox<M>` and was removed from the set when it was freed.
-            drop(unsafe { Box::from_raw(p as *mut StateBox<M>) });
-        }
-    }
+    /// The live FMU states this instance made (`fmi2::fmu_state`, shared
+    /// with the FMI 2.0 layer); freed with it.
+    states: StateRegistry<Snapshot<M>>,
 }
 
 /// The model's instantiation token: derived from the same canonical text
@@ -264,22 +254,21 @@ impl<M: Model> Instance<M> {
             index: VrIndex::new(M::variables()),
             time_vr: crate::xml::time_vr::<M>(),
             strings: Vec::new(),
-            states: HashSet::new(),
+            states: StateRegistry::new(&FMI3_NAMES),
         }))
     }
 
-    /// The instance behind an instance pointer, if it is one of ours and alive.
+    /// The instance behind an instance pointer: [`crate::shims::instance`],
+    /// where the conversion lives (the shims are the only layer that holds
+    /// raw pointers). Kept here for the tests that reach an instance from
+    /// its pointer.
     ///
     /// # Safety
-    /// `c` must be NULL or a pointer returned by [`Instance::into_raw`] (for
-    /// this `M`) that has not been freed; the magic check catches most
-    /// violations but cannot make them sound.
+    /// As [`crate::shims::instance`].
+    #[doc(hidden)]
     pub unsafe fn from_raw<'a>(c: *mut libc::c_void) -> Option<&'a mut Self> {
-        let p = c as *mut Self;
-        if p.is_null() || (*p).magic != INSTANCE_MAGIC {
-            return None;
-        }
-        Some(&mut *p)
+        // SAFETY: the caller's contract is the shim's.
+        unsafe { crate::shims::instance(c) }
     }
 
     /// Hands the instance to C.
@@ -287,16 +276,15 @@ impl<M: Model> Instance<M> {
         Box::into_raw(self) as *mut libc::c_void
     }
 
-    /// `fmi3FreeInstance`.
-    ///
-    /// # Safety
-    /// As [`Instance::from_raw`]; `c` must not be used afterwards.
-    pub unsafe fn free_raw(c: *mut libc::c_void) {
-        if Self::from_raw(c).is_some() {
-            let mut b = Box::from_raw(c as *mut Self);
-            b.magic = 0;
-            drop(b);
-        }
+    /// Whether the magic of a live instance is there (the shims' check).
+    pub(crate) fn is_live(&self) -> bool {
+        self.magic == INSTANCE_MAGIC
+    }
+
+    /// Wipes the magic before the instance is freed, so that a stale pointer
+    /// to the (possibly still mapped) memory is refused by the check.
+    pub(crate) fn kill(&mut self) {
+        self.magic = 0;
     }
 
     /// The model (for tests and tools).
@@ -634,72 +622,27 @@ impl<M: Model> Instance<M> {
         self.state = s.state;
     }
 
-    /// Checks an FMU-state pointer and returns the state behind it.
-    ///
-    /// # Safety
-    /// Sound for any pointer value: only addresses this instance made and has
-    /// not freed are dereferenced.
-    pub unsafe fn state_box<'a>(&self, p: *mut libc::c_void) -> Fmi2Result<&'a mut StateBox<M>> {
-        if p.is_null() {
-            return Err(Fmi2Error::error("FMUState is NULL"));
-        }
-        if !self.states.contains(&(p as usize)) {
-            return Err(Fmi2Error::error(format!(
-                "FMUState {p:p} is not a live state of this instance: already freed, \
-                 or made by another instance or another FMU (pass states between instances \
-                 with fmi3SerializeFMUState / fmi3DeserializeFMUState)"
-            )));
-        }
-        Ok(&mut *(p as *mut StateBox<M>))
-    }
-
-    fn new_state(&mut self, snap: Snapshot<M>) -> *mut libc::c_void {
-        let p = Box::into_raw(Box::new(StateBox { snap })) as *mut libc::c_void;
-        self.states.insert(p as usize);
-        p
-    }
-
-    /// `fmi3GetFMUState`: a new boxed copy, or an overwrite of `existing`.
-    ///
-    /// # Safety
-    /// As [`Instance::state_box`] for a non-NULL `existing`.
-    pub unsafe fn get_fmu_state(
-        &mut self,
-        existing: *mut libc::c_void,
-    ) -> Fmi2Result<*mut libc::c_void> {
+    /// `fmi3GetFMUState`: a new state, or an overwrite of `existing`.
+    pub fn get_fmu_state(&mut self, existing: Option<StateHandle>) -> Fmi2Result<StateHandle> {
         self.check(Function::GetFMUState)?;
         let snap = self.snapshot();
-        if existing.is_null() {
-            Ok(self.new_state(snap))
-        } else {
-            self.state_box(existing)?.snap = snap;
-            Ok(existing)
-        }
+        self.states.store(existing, snap)
     }
 
     /// `fmi3SetFMUState`.
-    ///
-    /// # Safety
-    /// As [`Instance::state_box`].
-    pub unsafe fn set_fmu_state(&mut self, p: *mut libc::c_void) -> Fmi2Result {
+    pub fn set_fmu_state(&mut self, h: Option<StateHandle>) -> Fmi2Result {
         self.check(Function::SetFMUState)?;
-        let snap = self.state_box(p)?.snap.clone();
+        let snap = self.states.get(h)?.clone();
         self.restore(&snap);
         Ok(Fmi2Res::Ok)
     }
 
-    /// `fmi3FreeFMUState`.
-    ///
-    /// # Safety
-    /// As [`Instance::state_box`]; `p` must not be used afterwards.
-    pub unsafe fn free_fmu_state(&mut self, p: *mut libc::c_void) -> Fmi2Result {
+    /// `fmi3FreeFMUState` (NULL is a no-op).
+    pub fn free_fmu_state(&mut self, h: Option<StateHandle>) -> Fmi2Result {
         self.check(Function::FreeFMUState)?;
-        if p.is_null() {
-            return Ok(Fmi2Res::Ok);
+        if let Some(h) = h {
+            self.states.remove(h)?;
         }
-        self.state_box(p)?;
-        self.states.remove(&(p as usize));
-        drop(Box::from_raw(p as *mut StateBox<M>));
         Ok(Fmi2Res::Ok)
     }
 
@@ -712,26 +655,16 @@ impl<M: Model> Instance<M> {
     }
 
     /// `fmi3SerializedFMUStateSize`.
-    ///
-    /// # Safety
-    /// As [`Instance::state_box`].
-    pub unsafe fn serialized_size(&mut self, p: *mut libc::c_void) -> Fmi2Result<usize> {
+    pub fn serialized_size(&mut self, h: Option<StateHandle>) -> Fmi2Result<usize> {
         self.check(Function::SerializedFMUStateSize)?;
-        let snap = &self.state_box(p)?.snap;
+        let snap = self.states.get(h)?;
         Ok(self.encode(snap)?.len())
     }
 
     /// `fmi3SerializeFMUState` into a buffer of exactly the announced size.
-    ///
-    /// # Safety
-    /// As [`Instance::state_box`].
-    pub unsafe fn serialize_fmu_state(
-        &mut self,
-        p: *mut libc::c_void,
-        out: &mut [u8],
-    ) -> Fmi2Result {
+    pub fn serialize_fmu_state(&mut self, h: Option<StateHandle>, out: &mut [u8]) -> Fmi2Result {
         self.check(Function::SerializeFMUState)?;
-        let snap = &self.state_box(p)?.snap;
+        let snap = self.states.get(h)?;
         let blob = self.encode(snap)?;
         if out.len() != blob.len() {
             return Err(Fmi2Error::error(format!(
@@ -745,15 +678,12 @@ impl<M: Model> Instance<M> {
     }
 
     /// `fmi3DeserializeFMUState`: checks the envelope, decodes the payload
-    /// and returns a new boxed state (or overwrites `existing`).
-    ///
-    /// # Safety
-    /// As [`Instance::state_box`] for a non-NULL `existing`.
-    pub unsafe fn deserialize_fmu_state(
+    /// and returns a new state (or overwrites `existing`).
+    pub fn deserialize_fmu_state(
         &mut self,
         blob: &[u8],
-        existing: *mut libc::c_void,
-    ) -> Fmi2Result<*mut libc::c_void> {
+        existing: Option<StateHandle>,
+    ) -> Fmi2Result<StateHandle> {
         self.check(Function::DeserializeFMUState)?;
         let payload = serialize::decode(&self.token, blob).map_err(Fmi2Error::Error)?;
         let (snap, rest): (Snapshot<M>, &[u8]) =
@@ -769,12 +699,7 @@ impl<M: Model> Instance<M> {
                 rest.len()
             )));
         }
-        if existing.is_null() {
-            Ok(self.new_state(snap))
-        } else {
-            self.state_box(existing)?.snap = snap;
-            Ok(existing)
-        }
+        self.states.store(existing, snap)
     }
 
     /// Refuses a capability this layer does not have, saying why (after the

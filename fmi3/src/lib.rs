@@ -30,11 +30,17 @@
 
 // `!(x >= min)` is used on purpose: NaN must fail every check.
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
+// Every unsafe operation, even inside an `unsafe fn`, sits in its own
+// `unsafe` block with the reason it is sound.
+#![deny(unsafe_op_in_unsafe_fn)]
 
 pub mod instance;
 pub mod package;
 pub mod shims;
 pub mod state;
+// Test support, built on raw pointers throughout; it is leaving the library
+// (issue 15), so it is exempt from the lint until then.
+#[allow(unsafe_op_in_unsafe_fn)]
 pub mod testing;
 pub mod types;
 pub mod xml;

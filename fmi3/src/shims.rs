@@ -8,11 +8,25 @@
 //! below becomes `fmi3Fatal`, a log line and state Fatal, never an unwind
 //! into the importer. [`export_fmu3!`](crate::export_fmu3) expands the
 //! `#[no_mangle] extern "C"` functions that call these.
+//!
+//! ## Safety
+//!
+//! Every `pub unsafe fn` here has the contract of the FMI function it
+//! implements (FMI 3.0 §2.2): each pointer argument is NULL or valid for the
+//! length the call gives, strings are NUL-terminated, and the instance is
+//! one this layer made and has not freed (checked by its magic, which
+//! catches most violations but cannot make them sound). Under that contract
+//! each shim's body is at most one `unsafe` block that only hands the pointers to
+//! the helpers [`instance`], `slice`, `slice_mut`, `out_ptr` and `opt_str`;
+//! they hold the unsafe operations, each with its reason. Below the shims
+//! nothing sees a raw pointer: [`Instance`] is safe code, and an FMU state
+//! travels as a checked `StateHandle` (`fmi2::fmu_state`).
 #![allow(clippy::missing_safety_doc, clippy::too_many_arguments)]
 
 use crate::instance::{Instance, InstantiateArgs};
 use crate::state::Function;
 use crate::types::*;
+use fmi2::fmu_state::StateHandle;
 use fmi2::logging::LOG_STATUS_FATAL;
 use fmi2::{Fmi2Error, Fmi2Res, Fmi2Result, Model};
 use libc::{c_char, size_t};
@@ -31,27 +45,59 @@ fn panic_text(p: &(dyn Any + Send)) -> String {
     }
 }
 
+/// The instance behind an instance pointer, if it is one of ours and alive.
+///
+/// # Safety
+/// `c` must be NULL or a pointer returned by [`Instance::into_raw`] (for
+/// this `M`) that has not been freed; the magic check catches most
+/// violations but cannot make them sound.
+pub unsafe fn instance<'a, M: Model>(c: fmi3Instance) -> Option<&'a mut Instance<M>> {
+    // SAFETY: the caller's contract: NULL or a live `Instance<M>`, whose
+    // first field (`repr(C)`) is the magic.
+    let inst = unsafe { (c as *mut Instance<M>).as_mut()? };
+    inst.is_live().then_some(inst)
+}
+
+/// `fmi3FreeInstance`: frees the instance behind `c` (all its FMU states
+/// with it); anything else is ignored.
+///
+/// # Safety
+/// As [`instance`]; `c` must not be used afterwards.
+pub unsafe fn free_raw<M: Model>(c: fmi3Instance) {
+    // SAFETY: the caller's contract.
+    if let Some(inst) = unsafe { instance::<M>(c) } {
+        inst.kill();
+        // SAFETY: a live instance came from `Box::into_raw` in `into_raw`,
+        // and is freed once: its magic is gone now.
+        drop(unsafe { Box::from_raw(c as *mut Instance<M>) });
+    }
+}
+
 /// Runs `f` on the instance behind `c` with panic containment.
+///
+/// # Safety
+/// As [`instance`].
 pub unsafe fn call<M: Model>(
     c: fmi3Instance,
     fname: &'static str,
     f: impl FnOnce(&mut Instance<M>) -> Fmi2Result,
 ) -> fmi3Status {
-    let Some(inst) = Instance::<M>::from_raw(c) else {
+    // SAFETY: the caller's contract.
+    let Some(inst) = (unsafe { instance::<M>(c) }) else {
         eprintln!(
             "{fname}: invalid fmi3Instance {c:p} (NULL, freed, or not a {} instance)",
             M::INFO.model_name
         );
         return fmi3Status::fmi3Error;
     };
-    let p: *mut Instance<M> = inst;
+    // The closure borrows the instance only while it runs, so the panic
+    // branch below can reach it again.
     match catch_unwind(AssertUnwindSafe(|| {
-        let r = f(&mut *p);
-        (*p).finish(fname, r)
+        let r = f(&mut *inst);
+        inst.finish(fname, r)
     })) {
         Ok(status) => status,
         Err(payload) => {
-            let inst = &mut *p;
             inst.state = crate::state::State::Fatal;
             let msg = format!("{fname}: the model panicked: {}", panic_text(&*payload));
             inst.logger
@@ -69,7 +115,9 @@ pub unsafe fn slice<'a, T>(p: *const T, n: usize, what: &str) -> Fmi2Result<&'a 
             "{what} is NULL but its length is {n}"
         )))
     } else {
-        Ok(std::slice::from_raw_parts(p, n))
+        // SAFETY: the caller's contract: a non-NULL `p` points to `n`
+        // valid elements that outlive `'a`.
+        Ok(unsafe { std::slice::from_raw_parts(p, n) })
     }
 }
 
@@ -81,13 +129,16 @@ pub unsafe fn slice_mut<'a, T>(p: *mut T, n: usize, what: &str) -> Fmi2Result<&'
             "{what} is NULL but its length is {n}"
         )))
     } else {
-        Ok(std::slice::from_raw_parts_mut(p, n))
+        // SAFETY: the caller's contract: a non-NULL `p` points to `n`
+        // valid elements that outlive `'a`.
+        Ok(unsafe { std::slice::from_raw_parts_mut(p, n) })
     }
 }
 
 unsafe fn out_ptr<'a, T>(p: *mut T, what: &str) -> Fmi2Result<&'a mut T> {
-    p.as_mut()
-        .ok_or_else(|| Fmi2Error::error(format!("{what} is NULL")))
+    // SAFETY: the caller's contract: `p` is NULL or points to a writable `T`
+    // that outlives `'a`.
+    unsafe { p.as_mut() }.ok_or_else(|| Fmi2Error::error(format!("{what} is NULL")))
 }
 
 /// A C string as `&str`; `None` for NULL.
@@ -95,14 +146,17 @@ unsafe fn opt_str<'a>(s: *const c_char, what: &str) -> Fmi2Result<Option<&'a str
     if s.is_null() {
         return Ok(None);
     }
-    CStr::from_ptr(s)
+    // SAFETY: the caller's contract: a non-NULL `s` is a NUL-terminated
+    // string that outlives `'a`.
+    unsafe { CStr::from_ptr(s) }
         .to_str()
         .map(Some)
         .map_err(|_| Fmi2Error::error(format!("{what} is not valid UTF-8")))
 }
 
 unsafe fn string_value<'a>(p: fmi3String, k: usize) -> Fmi2Result<&'a str> {
-    match opt_str(p, "a string value")? {
+    // SAFETY: the caller's contract, which is `opt_str`'s.
+    match unsafe { opt_str(p, "a string value") }? {
         Some(s) => Ok(s),
         None => Err(Fmi2Error::error(format!("values[{k}] is NULL"))),
     }
@@ -119,15 +173,17 @@ unsafe fn report(
     fname: &str,
     msg: &str,
 ) {
-    let text = fmi2::logging::c_string(&format!("{fname}: {msg}"));
-    match log_message {
-        Some(cb) => cb(
-            env,
-            fmi3Status::fmi3Error,
-            c"logStatusError".as_ptr(),
-            text.as_ptr(),
-        ),
-        None => eprintln!("{}", text.to_string_lossy()),
+    unsafe {
+        let text = fmi2::logging::c_string(&format!("{fname}: {msg}"));
+        match log_message {
+            Some(cb) => cb(
+                env,
+                fmi3Status::fmi3Error,
+                c"logStatusError".as_ptr(),
+                text.as_ptr(),
+            ),
+            None => eprintln!("{}", text.to_string_lossy()),
+        }
     }
 }
 
@@ -145,51 +201,53 @@ pub unsafe fn instantiate_co_simulation<M: Model>(
     log_message: fmi3LogMessageCallback,
     _intermediate_update: fmi3IntermediateUpdateCallback,
 ) -> fmi3Instance {
-    const F: &str = "fmi3InstantiateCoSimulation";
-    catch_unwind(AssertUnwindSafe(|| {
-        if log_message.is_none() {
-            report(
-                None,
-                env,
-                F,
-                "logMessage is NULL; an FMU needs a logger to report errors",
-            );
-            return ptr::null_mut();
-        }
-        let strings = (|| -> Fmi2Result<_> {
-            let name = opt_str(instance_name, "instanceName")?
-                .ok_or_else(|| Fmi2Error::error("instanceName is NULL"))?;
-            Ok((
-                name,
-                opt_str(token, "instantiationToken")?,
-                opt_str(resource_path, "resourcePath")?,
-            ))
-        })();
-        let (name, token, resources) = match strings {
-            Ok(s) => s,
-            Err(e) => {
-                report(log_message, env, F, e.message());
+    unsafe {
+        const F: &str = "fmi3InstantiateCoSimulation";
+        catch_unwind(AssertUnwindSafe(|| {
+            if log_message.is_none() {
+                report(
+                    None,
+                    env,
+                    F,
+                    "logMessage is NULL; an FMU needs a logger to report errors",
+                );
                 return ptr::null_mut();
             }
-        };
-        let args = InstantiateArgs {
-            instance_name: name,
-            token,
-            resource_path: resources,
-            logging_on: logging_on != fmi3False,
-            event_mode_used: event_mode_used != fmi3False,
-            early_return_allowed: early_return_allowed != fmi3False,
-            n_required_intermediate: n_required,
-        };
-        match Instance::<M>::instantiate(&args, env, log_message) {
-            Some(b) => b.into_raw(),
-            None => ptr::null_mut(),
-        }
-    }))
-    .unwrap_or_else(|p| {
-        eprintln!("{F}: the model panicked: {}", panic_text(&*p));
-        ptr::null_mut()
-    })
+            let strings = (|| -> Fmi2Result<_> {
+                let name = opt_str(instance_name, "instanceName")?
+                    .ok_or_else(|| Fmi2Error::error("instanceName is NULL"))?;
+                Ok((
+                    name,
+                    opt_str(token, "instantiationToken")?,
+                    opt_str(resource_path, "resourcePath")?,
+                ))
+            })();
+            let (name, token, resources) = match strings {
+                Ok(s) => s,
+                Err(e) => {
+                    report(log_message, env, F, e.message());
+                    return ptr::null_mut();
+                }
+            };
+            let args = InstantiateArgs {
+                instance_name: name,
+                token,
+                resource_path: resources,
+                logging_on: logging_on != fmi3False,
+                event_mode_used: event_mode_used != fmi3False,
+                early_return_allowed: early_return_allowed != fmi3False,
+                n_required_intermediate: n_required,
+            };
+            match Instance::<M>::instantiate(&args, env, log_message) {
+                Some(b) => b.into_raw(),
+                None => ptr::null_mut(),
+            }
+        }))
+        .unwrap_or_else(|p| {
+            eprintln!("{F}: the model panicked: {}", panic_text(&*p));
+            ptr::null_mut()
+        })
+    }
 }
 
 /// `fmi3InstantiateModelExchange` and `fmi3InstantiateScheduledExecution`:
@@ -199,16 +257,20 @@ pub unsafe fn instantiate_other<M: Model>(
     env: fmi3InstanceEnvironment,
     log_message: fmi3LogMessageCallback,
 ) -> fmi3Instance {
-    let msg = format!(
+    unsafe {
+        let msg = format!(
         "{} is a Co-Simulation FMU only (the model description has no <ModelExchange> or <ScheduledExecution> element)",
         M::INFO.model_name
     );
-    let _ = catch_unwind(AssertUnwindSafe(|| report(log_message, env, fname, &msg)));
-    ptr::null_mut()
+        let _ = catch_unwind(AssertUnwindSafe(|| report(log_message, env, fname, &msg)));
+        ptr::null_mut()
+    }
 }
 
 pub unsafe fn free_instance<M: Model>(c: fmi3Instance) {
-    let _ = catch_unwind(AssertUnwindSafe(|| Instance::<M>::free_raw(c)));
+    unsafe {
+        let _ = catch_unwind(AssertUnwindSafe(|| free_raw::<M>(c)));
+    }
 }
 
 pub unsafe fn set_debug_logging<M: Model>(
@@ -217,17 +279,19 @@ pub unsafe fn set_debug_logging<M: Model>(
     n: size_t,
     categories: *const fmi3String,
 ) -> fmi3Status {
-    call::<M>(c, "fmi3SetDebugLogging", |i| {
-        let ptrs = slice(categories, n, "categories[]")?;
-        let mut names = Vec::with_capacity(n);
-        for (k, p) in ptrs.iter().enumerate() {
-            match opt_str(*p, "a category")? {
-                Some(s) => names.push(s),
-                None => return Err(Fmi2Error::error(format!("categories[{k}] is NULL"))),
+    unsafe {
+        call::<M>(c, "fmi3SetDebugLogging", |i| {
+            let ptrs = slice(categories, n, "categories[]")?;
+            let mut names = Vec::with_capacity(n);
+            for (k, p) in ptrs.iter().enumerate() {
+                match opt_str(*p, "a category")? {
+                    Some(s) => names.push(s),
+                    None => return Err(Fmi2Error::error(format!("categories[{k}] is NULL"))),
+                }
             }
-        }
-        i.set_debug_logging(logging_on != fmi3False, &names)
-    })
+            i.set_debug_logging(logging_on != fmi3False, &names)
+        })
+    }
 }
 
 pub unsafe fn enter_initialization_mode<M: Model>(
@@ -238,24 +302,28 @@ pub unsafe fn enter_initialization_mode<M: Model>(
     stop_time_defined: fmi3Boolean,
     stop_time: fmi3Float64,
 ) -> fmi3Status {
-    call::<M>(c, "fmi3EnterInitializationMode", |i| {
-        i.enter_initialization_mode(
-            start_time,
-            (stop_time_defined != fmi3False).then_some(stop_time),
-        )
-    })
+    unsafe {
+        call::<M>(c, "fmi3EnterInitializationMode", |i| {
+            i.enter_initialization_mode(
+                start_time,
+                (stop_time_defined != fmi3False).then_some(stop_time),
+            )
+        })
+    }
 }
 
 pub unsafe fn exit_initialization_mode<M: Model>(c: fmi3Instance) -> fmi3Status {
-    call::<M>(c, "fmi3ExitInitializationMode", |i| {
-        i.exit_initialization_mode()
-    })
+    unsafe {
+        call::<M>(c, "fmi3ExitInitializationMode", |i| {
+            i.exit_initialization_mode()
+        })
+    }
 }
 pub unsafe fn terminate<M: Model>(c: fmi3Instance) -> fmi3Status {
-    call::<M>(c, "fmi3Terminate", |i| i.terminate())
+    unsafe { call::<M>(c, "fmi3Terminate", |i| i.terminate()) }
 }
 pub unsafe fn reset<M: Model>(c: fmi3Instance) -> fmi3Status {
-    call::<M>(c, "fmi3Reset", |i| i.reset())
+    unsafe { call::<M>(c, "fmi3Reset", |i| i.reset()) }
 }
 
 pub unsafe fn get_float64<M: Model>(
@@ -265,12 +333,14 @@ pub unsafe fn get_float64<M: Model>(
     values: *mut fmi3Float64,
     n_values: size_t,
 ) -> fmi3Status {
-    call::<M>(c, "fmi3GetFloat64", |i| {
-        i.get_float64(
-            slice(vr, n, "valueReferences[]")?,
-            slice_mut(values, n_values, "values[]")?,
-        )
-    })
+    unsafe {
+        call::<M>(c, "fmi3GetFloat64", |i| {
+            i.get_float64(
+                slice(vr, n, "valueReferences[]")?,
+                slice_mut(values, n_values, "values[]")?,
+            )
+        })
+    }
 }
 pub unsafe fn get_int32<M: Model>(
     c: fmi3Instance,
@@ -279,12 +349,14 @@ pub unsafe fn get_int32<M: Model>(
     values: *mut fmi3Int32,
     n_values: size_t,
 ) -> fmi3Status {
-    call::<M>(c, "fmi3GetInt32", |i| {
-        i.get::<i32, i32>(
-            slice(vr, n, "valueReferences[]")?,
-            slice_mut(values, n_values, "values[]")?,
-        )
-    })
+    unsafe {
+        call::<M>(c, "fmi3GetInt32", |i| {
+            i.get::<i32, i32>(
+                slice(vr, n, "valueReferences[]")?,
+                slice_mut(values, n_values, "values[]")?,
+            )
+        })
+    }
 }
 pub unsafe fn get_boolean<M: Model>(
     c: fmi3Instance,
@@ -293,13 +365,15 @@ pub unsafe fn get_boolean<M: Model>(
     values: *mut fmi3Boolean,
     n_values: size_t,
 ) -> fmi3Status {
-    // `u8::from(bool)` gives exactly 1 and 0, the C `true` and `false`.
-    call::<M>(c, "fmi3GetBoolean", |i| {
-        i.get::<bool, u8>(
-            slice(vr, n, "valueReferences[]")?,
-            slice_mut(values, n_values, "values[]")?,
-        )
-    })
+    unsafe {
+        // `u8::from(bool)` gives exactly 1 and 0, the C `true` and `false`.
+        call::<M>(c, "fmi3GetBoolean", |i| {
+            i.get::<bool, u8>(
+                slice(vr, n, "valueReferences[]")?,
+                slice_mut(values, n_values, "values[]")?,
+            )
+        })
+    }
 }
 pub unsafe fn get_string<M: Model>(
     c: fmi3Instance,
@@ -308,12 +382,14 @@ pub unsafe fn get_string<M: Model>(
     values: *mut fmi3String,
     n_values: size_t,
 ) -> fmi3Status {
-    call::<M>(c, "fmi3GetString", |i| {
-        i.get_string(
-            slice(vr, n, "valueReferences[]")?,
-            slice_mut(values, n_values, "values[]")?,
-        )
-    })
+    unsafe {
+        call::<M>(c, "fmi3GetString", |i| {
+            i.get_string(
+                slice(vr, n, "valueReferences[]")?,
+                slice_mut(values, n_values, "values[]")?,
+            )
+        })
+    }
 }
 
 pub unsafe fn set_float64<M: Model>(
@@ -323,12 +399,14 @@ pub unsafe fn set_float64<M: Model>(
     values: *const fmi3Float64,
     n_values: size_t,
 ) -> fmi3Status {
-    call::<M>(c, "fmi3SetFloat64", |i| {
-        i.set(
-            slice(vr, n, "valueReferences[]")?,
-            slice(values, n_values, "values[]")?,
-        )
-    })
+    unsafe {
+        call::<M>(c, "fmi3SetFloat64", |i| {
+            i.set(
+                slice(vr, n, "valueReferences[]")?,
+                slice(values, n_values, "values[]")?,
+            )
+        })
+    }
 }
 pub unsafe fn set_int32<M: Model>(
     c: fmi3Instance,
@@ -337,12 +415,14 @@ pub unsafe fn set_int32<M: Model>(
     values: *const fmi3Int32,
     n_values: size_t,
 ) -> fmi3Status {
-    call::<M>(c, "fmi3SetInt32", |i| {
-        i.set(
-            slice(vr, n, "valueReferences[]")?,
-            slice(values, n_values, "values[]")?,
-        )
-    })
+    unsafe {
+        call::<M>(c, "fmi3SetInt32", |i| {
+            i.set(
+                slice(vr, n, "valueReferences[]")?,
+                slice(values, n_values, "values[]")?,
+            )
+        })
+    }
 }
 pub unsafe fn set_boolean<M: Model>(
     c: fmi3Instance,
@@ -351,12 +431,14 @@ pub unsafe fn set_boolean<M: Model>(
     values: *const fmi3Boolean,
     n_values: size_t,
 ) -> fmi3Status {
-    call::<M>(c, "fmi3SetBoolean", |i| {
-        let vals = slice(values, n_values, "values[]")?;
-        i.set_mapped(slice(vr, n, "valueReferences[]")?, vals, |b| {
-            Ok(b != fmi3False)
+    unsafe {
+        call::<M>(c, "fmi3SetBoolean", |i| {
+            let vals = slice(values, n_values, "values[]")?;
+            i.set_mapped(slice(vr, n, "valueReferences[]")?, vals, |b| {
+                Ok(b != fmi3False)
+            })
         })
-    })
+    }
 }
 pub unsafe fn set_string<M: Model>(
     c: fmi3Instance,
@@ -365,15 +447,17 @@ pub unsafe fn set_string<M: Model>(
     values: *const fmi3String,
     n_values: size_t,
 ) -> fmi3Status {
-    call::<M>(c, "fmi3SetString", |i| {
-        let vals = slice(values, n_values, "values[]")?;
-        for (k, p) in vals.iter().enumerate() {
-            string_value(*p, k)?;
-        }
-        i.set_mapped(slice(vr, n, "valueReferences[]")?, vals, |p| {
-            string_value(p, 0)
+    unsafe {
+        call::<M>(c, "fmi3SetString", |i| {
+            let vals = slice(values, n_values, "values[]")?;
+            for (k, p) in vals.iter().enumerate() {
+                string_value(*p, k)?;
+            }
+            i.set_mapped(slice(vr, n, "valueReferences[]")?, vals, |p| {
+                string_value(p, 0)
+            })
         })
-    })
+    }
 }
 
 /// A getter or setter of a type this FMU has no variables of.
@@ -386,42 +470,54 @@ pub unsafe fn no_such_type<M: Model>(
     n: size_t,
     n_values: Option<size_t>,
 ) -> fmi3Status {
-    call::<M>(c, fname, |i| {
-        let vrs = slice(vr, n, "valueReferences[]")?;
-        i.no_such_type(f, vrs, n_values, type_name)
-    })
+    unsafe {
+        call::<M>(c, fname, |i| {
+            let vrs = slice(vr, n, "valueReferences[]")?;
+            i.no_such_type(f, vrs, n_values, type_name)
+        })
+    }
 }
 
 pub unsafe fn get_fmu_state<M: Model>(c: fmi3Instance, state: *mut fmi3FMUState) -> fmi3Status {
-    call::<M>(c, "fmi3GetFMUState", |i| {
-        let slot = out_ptr(state, "FMUState (fmi3FMUState*)")?;
-        *slot = i.get_fmu_state(*slot)?;
-        Ok(Fmi2Res::Ok)
-    })
+    unsafe {
+        call::<M>(c, "fmi3GetFMUState", |i| {
+            let slot = out_ptr(state, "FMUState (fmi3FMUState*)")?;
+            *slot = i.get_fmu_state(StateHandle::from_ptr(*slot))?.as_ptr();
+            Ok(Fmi2Res::Ok)
+        })
+    }
 }
 pub unsafe fn set_fmu_state<M: Model>(c: fmi3Instance, state: fmi3FMUState) -> fmi3Status {
-    call::<M>(c, "fmi3SetFMUState", |i| i.set_fmu_state(state))
+    unsafe {
+        call::<M>(c, "fmi3SetFMUState", |i| {
+            i.set_fmu_state(StateHandle::from_ptr(state))
+        })
+    }
 }
 pub unsafe fn free_fmu_state<M: Model>(c: fmi3Instance, state: *mut fmi3FMUState) -> fmi3Status {
-    call::<M>(c, "fmi3FreeFMUState", |i| {
-        let Some(slot) = state.as_mut() else {
-            return Ok(Fmi2Res::Ok);
-        };
-        let r = i.free_fmu_state(*slot)?;
-        *slot = ptr::null_mut();
-        Ok(r)
-    })
+    unsafe {
+        call::<M>(c, "fmi3FreeFMUState", |i| {
+            let Some(slot) = state.as_mut() else {
+                return Ok(Fmi2Res::Ok);
+            };
+            let r = i.free_fmu_state(StateHandle::from_ptr(*slot))?;
+            *slot = ptr::null_mut();
+            Ok(r)
+        })
+    }
 }
 pub unsafe fn serialized_fmu_state_size<M: Model>(
     c: fmi3Instance,
     state: fmi3FMUState,
     size: *mut size_t,
 ) -> fmi3Status {
-    call::<M>(c, "fmi3SerializedFMUStateSize", |i| {
-        let out = out_ptr(size, "size (size_t*)")?;
-        *out = i.serialized_size(state)?;
-        Ok(Fmi2Res::Ok)
-    })
+    unsafe {
+        call::<M>(c, "fmi3SerializedFMUStateSize", |i| {
+            let out = out_ptr(size, "size (size_t*)")?;
+            *out = i.serialized_size(StateHandle::from_ptr(state))?;
+            Ok(Fmi2Res::Ok)
+        })
+    }
 }
 pub unsafe fn serialize_fmu_state<M: Model>(
     c: fmi3Instance,
@@ -429,10 +525,12 @@ pub unsafe fn serialize_fmu_state<M: Model>(
     bytes: *mut fmi3Byte,
     size: size_t,
 ) -> fmi3Status {
-    call::<M>(c, "fmi3SerializeFMUState", |i| {
-        let out = slice_mut(bytes, size, "serializedState[]")?;
-        i.serialize_fmu_state(state, out)
-    })
+    unsafe {
+        call::<M>(c, "fmi3SerializeFMUState", |i| {
+            let out = slice_mut(bytes, size, "serializedState[]")?;
+            i.serialize_fmu_state(StateHandle::from_ptr(state), out)
+        })
+    }
 }
 pub unsafe fn deserialize_fmu_state<M: Model>(
     c: fmi3Instance,
@@ -440,12 +538,16 @@ pub unsafe fn deserialize_fmu_state<M: Model>(
     size: size_t,
     state: *mut fmi3FMUState,
 ) -> fmi3Status {
-    call::<M>(c, "fmi3DeserializeFMUState", |i| {
-        let blob = slice(bytes, size, "serializedState[]")?;
-        let slot = out_ptr(state, "FMUState (fmi3FMUState*)")?;
-        *slot = i.deserialize_fmu_state(blob, *slot)?;
-        Ok(Fmi2Res::Ok)
-    })
+    unsafe {
+        call::<M>(c, "fmi3DeserializeFMUState", |i| {
+            let blob = slice(bytes, size, "serializedState[]")?;
+            let slot = out_ptr(state, "FMUState (fmi3FMUState*)")?;
+            *slot = i
+                .deserialize_fmu_state(blob, StateHandle::from_ptr(*slot))?
+                .as_ptr();
+            Ok(Fmi2Res::Ok)
+        })
+    }
 }
 
 pub unsafe fn do_step<M: Model>(
@@ -458,17 +560,19 @@ pub unsafe fn do_step<M: Model>(
     early_return: *mut fmi3Boolean,
     last_successful_time: *mut fmi3Float64,
 ) -> fmi3Status {
-    call::<M>(c, "fmi3DoStep", |i| {
-        let ev = out_ptr(event_handling_needed, "eventHandlingNeeded (fmi3Boolean*)")?;
-        let term = out_ptr(terminate_simulation, "terminateSimulation (fmi3Boolean*)")?;
-        let early = out_ptr(early_return, "earlyReturn (fmi3Boolean*)")?;
-        let last = out_ptr(last_successful_time, "lastSuccessfulTime (fmi3Float64*)")?;
-        (*ev, *term, *early) = (fmi3False, fmi3False, fmi3False);
-        *last = i.time();
-        let (t_end, res) = i.do_step(t, h)?;
-        *last = t_end;
-        Ok(res)
-    })
+    unsafe {
+        call::<M>(c, "fmi3DoStep", |i| {
+            let ev = out_ptr(event_handling_needed, "eventHandlingNeeded (fmi3Boolean*)")?;
+            let term = out_ptr(terminate_simulation, "terminateSimulation (fmi3Boolean*)")?;
+            let early = out_ptr(early_return, "earlyReturn (fmi3Boolean*)")?;
+            let last = out_ptr(last_successful_time, "lastSuccessfulTime (fmi3Float64*)")?;
+            (*ev, *term, *early) = (fmi3False, fmi3False, fmi3False);
+            *last = i.time();
+            let (t_end, res) = i.do_step(t, h)?;
+            *last = t_end;
+            Ok(res)
+        })
+    }
 }
 
 /// Any function of a capability this layer does not have: the state table
@@ -479,18 +583,20 @@ pub unsafe fn unsupported<M: Model>(
     f: Function,
     why: &'static str,
 ) -> fmi3Status {
-    call::<M>(c, fname, |i| i.unsupported(f, why))
+    unsafe { call::<M>(c, fname, |i| i.unsupported(f, why)) }
 }
 
 /// A Model Exchange or Scheduled Execution function called on this
 /// Co-Simulation instance: refused in every state.
 pub unsafe fn wrong_interface<M: Model>(c: fmi3Instance, fname: &'static str) -> fmi3Status {
-    call::<M>(c, fname, |_| {
-        Err(Fmi2Error::error(format!(
-            "not a Co-Simulation function; {} implements Co-Simulation only",
-            M::INFO.model_name
-        )))
-    })
+    unsafe {
+        call::<M>(c, fname, |_| {
+            Err(Fmi2Error::error(format!(
+                "not a Co-Simulation function; {} implements Co-Simulation only",
+                M::INFO.model_name
+            )))
+        })
+    }
 }
 
 /// Why each unsupported capability is refused (the model description says the same).
