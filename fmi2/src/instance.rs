@@ -10,7 +10,7 @@ use crate::state::{is_allowed, Function, State};
 use crate::status::{Fmi2Error, Fmi2Res, Fmi2Result};
 use crate::types::{fmi2CallbackFunctions, fmi2CoSimulation, fmi2ModelExchange, fmi2Status};
 use crate::variables::{Access, Causality, VarType, Variable};
-use crate::{xml, InstantiateContext, Model};
+use crate::{xml, Capabilities, InstantiateContext, Model};
 use serde::{Deserialize, Serialize};
 use std::ffi::CString;
 use std::path::PathBuf;
@@ -630,10 +630,11 @@ impl<M: Model> Instance<M> {
         Ok(self.time.get())
     }
 
-    /// `fmi2GetBooleanStatus(fmi2Terminated)`: this model never asks to stop.
+    /// `fmi2GetBooleanStatus(fmi2Terminated)`: whether the model asks to
+    /// stop ([`Model::wants_to_terminate`]).
     pub fn wants_to_terminate(&self) -> Fmi2Result<bool> {
         self.check(Function::GetStatus)?;
-        Ok(false)
+        Ok(self.model.wants_to_terminate())
     }
 
     fn snapshot(&self) -> Snapshot<M> {
@@ -658,6 +659,7 @@ impl<M: Model> Instance<M> {
     /// §2.1.8 allows the importer to pass back for reuse).
     pub fn get_fmu_state(&mut self, existing: Option<StateHandle>) -> Fmi2Result<StateHandle> {
         self.check(Function::GetFMUstate)?;
+        Capabilities::require(M::CAPABILITIES.get_and_set_fmu_state, M::INFO.model_name, "canGetAndSetFMUstate")?;
         let snap = self.snapshot();
         self.states.store(existing, snap)
     }
@@ -665,6 +667,7 @@ impl<M: Model> Instance<M> {
     /// `fmi2SetFMUstate`.
     pub fn set_fmu_state(&mut self, h: Option<StateHandle>) -> Fmi2Result {
         self.check(Function::SetFMUstate)?;
+        Capabilities::require(M::CAPABILITIES.get_and_set_fmu_state, M::INFO.model_name, "canGetAndSetFMUstate")?;
         let snap = self.states.get(h)?.clone();
         self.restore(&snap);
         Ok(Fmi2Res::Ok)
@@ -673,6 +676,7 @@ impl<M: Model> Instance<M> {
     /// `fmi2FreeFMUstate` (NULL is a no-op).
     pub fn free_fmu_state(&mut self, h: Option<StateHandle>) -> Fmi2Result {
         self.check(Function::FreeFMUstate)?;
+        Capabilities::require(M::CAPABILITIES.get_and_set_fmu_state, M::INFO.model_name, "canGetAndSetFMUstate")?;
         if let Some(h) = h {
             self.states.remove(h)?;
         }
@@ -688,6 +692,7 @@ impl<M: Model> Instance<M> {
     /// `fmi2SerializedFMUstateSize`.
     pub fn serialized_size(&mut self, h: Option<StateHandle>) -> Fmi2Result<usize> {
         self.check(Function::SerializedFMUstateSize)?;
+        Capabilities::require(M::CAPABILITIES.serialize_fmu_state, M::INFO.model_name, "canSerializeFMUstate")?;
         let snap = self.states.get(h)?;
         Ok(self.encode(snap)?.len())
     }
@@ -695,6 +700,7 @@ impl<M: Model> Instance<M> {
     /// `fmi2SerializeFMUstate` into a buffer of exactly the announced size.
     pub fn serialize_fmu_state(&mut self, h: Option<StateHandle>, out: &mut [u8]) -> Fmi2Result {
         self.check(Function::SerializeFMUstate)?;
+        Capabilities::require(M::CAPABILITIES.serialize_fmu_state, M::INFO.model_name, "canSerializeFMUstate")?;
         let snap = self.states.get(h)?;
         let blob = self.encode(snap)?;
         if out.len() != blob.len() {
@@ -716,6 +722,7 @@ impl<M: Model> Instance<M> {
         existing: Option<StateHandle>,
     ) -> Fmi2Result<StateHandle> {
         self.check(Function::DeSerializeFMUstate)?;
+        Capabilities::require(M::CAPABILITIES.serialize_fmu_state, M::INFO.model_name, "canSerializeFMUstate")?;
         let payload = serialize::decode(&self.guid, blob).map_err(Fmi2Error::Error)?;
         let (snap, rest): (Snapshot<M>, &[u8]) =
             postcard::take_from_bytes(payload).map_err(|e| {

@@ -121,6 +121,61 @@ pub struct ModelInfo {
     pub units: &'static [Unit],
 }
 
+/// What a model can do, declared once by the model ([`Model::CAPABILITIES`])
+/// and read by the model descriptions of both standards and by the
+/// instances, which refuse what the model does not declare. What the layer
+/// itself never does (asynchronous steps, input interpolation, directional
+/// derivatives, event mode) is not a model's choice and is not here.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Capabilities {
+    /// `canHandleVariableCommunicationStepSize`: the model accepts a
+    /// different step size at every `DoStep`.
+    pub variable_step_size: bool,
+    /// `canGetAndSetFMUstate` (FMI 3.0: `canGetAndSetFMUState`): its state
+    /// may be copied and restored (the get, set and free functions).
+    pub get_and_set_fmu_state: bool,
+    /// `canSerializeFMUstate` (`canSerializeFMUState`): a copied state may be
+    /// serialized and deserialized.
+    pub serialize_fmu_state: bool,
+    /// `canBeInstantiatedOnlyOncePerProcess`.
+    pub only_once_per_process: bool,
+    /// `needsExecutionTool`.
+    pub needs_execution_tool: bool,
+}
+
+impl Capabilities {
+    /// Everything the layer offers: what a model that is one plain value
+    /// (the [`Model`] bounds) can always do.
+    pub const ALL: Capabilities = Capabilities {
+        variable_step_size: true,
+        get_and_set_fmu_state: true,
+        serialize_fmu_state: true,
+        only_once_per_process: false,
+        needs_execution_tool: false,
+    };
+
+    /// `Ok` when `declared`, else the refusal of a function the model
+    /// description says is not available (`attribute` as written there).
+    pub fn require(declared: bool, model_name: &str, attribute: &str) -> Fmi2Result<()> {
+        if declared {
+            Ok(())
+        } else {
+            Err(Fmi2Error::error(format!(
+                "{model_name} declares {attribute}=\"false\" in its model description"
+            )))
+        }
+    }
+}
+
+/// The text of a boolean attribute.
+pub fn xml_bool(b: bool) -> &'static str {
+    if b {
+        "true"
+    } else {
+        "false"
+    }
+}
+
 /// What `fmi2Instantiate` tells the model.
 #[derive(Clone, Debug, Default)]
 pub struct InstantiateContext {
@@ -141,6 +196,9 @@ pub struct InstantiateContext {
 pub trait Model: Clone + Serialize + DeserializeOwned + 'static {
     /// Model name, identifier, units, default experiment, documentation.
     const INFO: ModelInfo;
+
+    /// What the model can do; the default is everything the layer offers.
+    const CAPABILITIES: Capabilities = Capabilities::ALL;
 
     /// The variable table.
     fn variables() -> &'static [Variable<Self>];
@@ -172,6 +230,13 @@ pub trait Model: Clone + Serialize + DeserializeOwned + 'static {
     /// `fmi2DoStep` from `t_end - h` to `t_end` (the layer's drift-free time).
     /// `Err(Fmi2Error::Discard)` leaves the instance in StepFailed.
     fn do_step(&mut self, t_end: f64, h: f64, log: &Log) -> Fmi2Result<()>;
+
+    /// Whether the model asks the importer to end the simulation, read after
+    /// each step: `fmi2GetBooleanStatus(fmi2Terminated)` and the
+    /// `terminateSimulation` output of `fmi3DoStep`. The default never asks.
+    fn wants_to_terminate(&self) -> bool {
+        false
+    }
 
     /// `fmi2Terminate`.
     fn terminate(&mut self, log: &Log) -> Fmi2Result<()> {

@@ -558,7 +558,7 @@ fn kind_name(k: c_int) -> String {
 fn no_such_status(i: &Instance<impl Model>, getter: &str, k: c_int) -> Fmi2Result {
     i.check(Function::GetStatus)?;
     let extra = if matches!(k, fmi2DoStepStatus | fmi2PendingStatus) {
-        " (only defined after fmi2DoStep returned fmi2Pending, which this synchronous FMU never does)"
+        " (only defined after fmi2DoStep returned fmi2Pending, which this layer's fmi2DoStep never does: it runs synchronously)"
     } else {
         ""
     };

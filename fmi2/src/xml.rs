@@ -1,7 +1,7 @@
 //! `modelDescription.xml` (FMI 2.0.4 §2.2) and the GUID, both generated from
 //! the variable table and the start values of a default model.
 use crate::variables::{validate, Causality, Dependencies, Initial, Value, Variable};
-use crate::{default_model, logging::STANDARD_CATEGORIES, variables::format_real, Model};
+use crate::{default_model, logging::STANDARD_CATEGORIES, variables::format_real, xml_bool, Model};
 use quick_xml::events::{BytesDecl, Event};
 use quick_xml::Writer;
 use std::io;
@@ -76,6 +76,7 @@ fn write_description<M: Model>(defaults: &M) -> io::Result<String> {
     let mut w = Writer::new_with_indent(Vec::new(), b' ', 2);
     w.write_event(Event::Decl(BytesDecl::new("1.0", Some("UTF-8"), None)))?;
     let n_ev = "0".to_string();
+    let caps = M::CAPABILITIES;
     w.create_element("fmiModelDescription")
         .with_attribute(("fmiVersion", "2.0"))
         .with_attribute(("modelName", info.model_name))
@@ -89,15 +90,15 @@ fn write_description<M: Model>(defaults: &M) -> io::Result<String> {
         .write_inner_content(|w| {
             w.create_element("CoSimulation")
                 .with_attribute(("modelIdentifier", info.model_identifier))
-                .with_attribute(("needsExecutionTool", "false"))
-                .with_attribute(("canHandleVariableCommunicationStepSize", "true"))
+                .with_attribute(("needsExecutionTool", xml_bool(caps.needs_execution_tool)))
+                .with_attribute(("canHandleVariableCommunicationStepSize", xml_bool(caps.variable_step_size)))
                 .with_attribute(("canInterpolateInputs", "false"))
                 .with_attribute(("maxOutputDerivativeOrder", "0"))
                 .with_attribute(("canRunAsynchronuously", "false"))
-                .with_attribute(("canBeInstantiatedOnlyOncePerProcess", "false"))
+                .with_attribute(("canBeInstantiatedOnlyOncePerProcess", xml_bool(caps.only_once_per_process)))
                 .with_attribute(("canNotUseMemoryManagementFunctions", "true"))
-                .with_attribute(("canGetAndSetFMUstate", "true"))
-                .with_attribute(("canSerializeFMUstate", "true"))
+                .with_attribute(("canGetAndSetFMUstate", xml_bool(caps.get_and_set_fmu_state)))
+                .with_attribute(("canSerializeFMUstate", xml_bool(caps.serialize_fmu_state)))
                 .with_attribute(("providesDirectionalDerivative", "false"))
                 .write_empty()?;
             w.create_element("UnitDefinitions")

@@ -18,7 +18,7 @@ use fmi2::logging::{
 };
 use fmi2::types::fmi2Status;
 use fmi2::variables::{Access, Causality, VarType, Variable};
-use fmi2::{serialize, Fmi2Error, Fmi2Res, Fmi2Result, InstantiateContext, Log, Model};
+use fmi2::{serialize, Capabilities, Fmi2Error, Fmi2Res, Fmi2Result, InstantiateContext, Log, Model};
 use serde::{Deserialize, Serialize};
 use fmi2::fmu_state::{StateHandle, StateNames, StateRegistry};
 use std::ffi::CString;
@@ -625,6 +625,7 @@ impl<M: Model> Instance<M> {
     /// `fmi3GetFMUState`: a new state, or an overwrite of `existing`.
     pub fn get_fmu_state(&mut self, existing: Option<StateHandle>) -> Fmi2Result<StateHandle> {
         self.check(Function::GetFMUState)?;
+        Capabilities::require(M::CAPABILITIES.get_and_set_fmu_state, M::INFO.model_name, "canGetAndSetFMUState")?;
         let snap = self.snapshot();
         self.states.store(existing, snap)
     }
@@ -632,6 +633,7 @@ impl<M: Model> Instance<M> {
     /// `fmi3SetFMUState`.
     pub fn set_fmu_state(&mut self, h: Option<StateHandle>) -> Fmi2Result {
         self.check(Function::SetFMUState)?;
+        Capabilities::require(M::CAPABILITIES.get_and_set_fmu_state, M::INFO.model_name, "canGetAndSetFMUState")?;
         let snap = self.states.get(h)?.clone();
         self.restore(&snap);
         Ok(Fmi2Res::Ok)
@@ -640,6 +642,7 @@ impl<M: Model> Instance<M> {
     /// `fmi3FreeFMUState` (NULL is a no-op).
     pub fn free_fmu_state(&mut self, h: Option<StateHandle>) -> Fmi2Result {
         self.check(Function::FreeFMUState)?;
+        Capabilities::require(M::CAPABILITIES.get_and_set_fmu_state, M::INFO.model_name, "canGetAndSetFMUState")?;
         if let Some(h) = h {
             self.states.remove(h)?;
         }
@@ -657,6 +660,7 @@ impl<M: Model> Instance<M> {
     /// `fmi3SerializedFMUStateSize`.
     pub fn serialized_size(&mut self, h: Option<StateHandle>) -> Fmi2Result<usize> {
         self.check(Function::SerializedFMUStateSize)?;
+        Capabilities::require(M::CAPABILITIES.serialize_fmu_state, M::INFO.model_name, "canSerializeFMUState")?;
         let snap = self.states.get(h)?;
         Ok(self.encode(snap)?.len())
     }
@@ -664,6 +668,7 @@ impl<M: Model> Instance<M> {
     /// `fmi3SerializeFMUState` into a buffer of exactly the announced size.
     pub fn serialize_fmu_state(&mut self, h: Option<StateHandle>, out: &mut [u8]) -> Fmi2Result {
         self.check(Function::SerializeFMUState)?;
+        Capabilities::require(M::CAPABILITIES.serialize_fmu_state, M::INFO.model_name, "canSerializeFMUState")?;
         let snap = self.states.get(h)?;
         let blob = self.encode(snap)?;
         if out.len() != blob.len() {
@@ -685,6 +690,7 @@ impl<M: Model> Instance<M> {
         existing: Option<StateHandle>,
     ) -> Fmi2Result<StateHandle> {
         self.check(Function::DeserializeFMUState)?;
+        Capabilities::require(M::CAPABILITIES.serialize_fmu_state, M::INFO.model_name, "canSerializeFMUState")?;
         let payload = serialize::decode(&self.token, blob).map_err(Fmi2Error::Error)?;
         let (snap, rest): (Snapshot<M>, &[u8]) =
             postcard::take_from_bytes(payload).map_err(|e| {

@@ -570,6 +570,10 @@ pub unsafe fn do_step<M: Model>(
             *last = i.time();
             let (t_end, res) = i.do_step(t, h)?;
             *last = t_end;
+            // The model's request to end the simulation (FMI 3.0 §4.2.1).
+            if i.model().wants_to_terminate() {
+                *term = fmi3True;
+            }
             Ok(res)
         })
     }

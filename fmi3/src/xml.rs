@@ -12,6 +12,7 @@
 //!   reference (FMI 2.0 used indices), dependencies too;
 //! - the capabilities say what this layer leaves out: no Event Mode, no
 //!   intermediate update, no early return, no derivatives.
+use fmi2::xml_bool;
 use crate::instance::token;
 use fmi2::variables::{validate, Access, Causality, Dependencies, Initial, Value, Variable};
 use fmi2::{default_model, logging::STANDARD_CATEGORIES, variables::format_real, Model};
@@ -64,6 +65,7 @@ fn write_description<M: Model>(defaults: &M) -> io::Result<String> {
     let info = &M::INFO;
     let vars = M::variables();
     let token = token::<M>(defaults);
+    let caps = M::CAPABILITIES;
     let mut w = Writer::new_with_indent(Vec::new(), b' ', 2);
     w.write_event(Event::Decl(BytesDecl::new("1.0", Some("UTF-8"), None)))?;
     w.create_element("fmiModelDescription")
@@ -78,14 +80,14 @@ fn write_description<M: Model>(defaults: &M) -> io::Result<String> {
         .write_inner_content(|w| {
             w.create_element("CoSimulation")
                 .with_attribute(("modelIdentifier", info.model_identifier))
-                .with_attribute(("needsExecutionTool", "false"))
-                .with_attribute(("canBeInstantiatedOnlyOncePerProcess", "false"))
-                .with_attribute(("canGetAndSetFMUState", "true"))
-                .with_attribute(("canSerializeFMUState", "true"))
+                .with_attribute(("needsExecutionTool", xml_bool(caps.needs_execution_tool)))
+                .with_attribute(("canBeInstantiatedOnlyOncePerProcess", xml_bool(caps.only_once_per_process)))
+                .with_attribute(("canGetAndSetFMUState", xml_bool(caps.get_and_set_fmu_state)))
+                .with_attribute(("canSerializeFMUState", xml_bool(caps.serialize_fmu_state)))
                 .with_attribute(("providesDirectionalDerivatives", "false"))
                 .with_attribute(("providesAdjointDerivatives", "false"))
                 .with_attribute(("providesPerElementDependencies", "false"))
-                .with_attribute(("canHandleVariableCommunicationStepSize", "true"))
+                .with_attribute(("canHandleVariableCommunicationStepSize", xml_bool(caps.variable_step_size)))
                 .with_attribute(("maxOutputDerivativeOrder", "0"))
                 .with_attribute(("providesIntermediateUpdate", "false"))
                 .with_attribute(("mightReturnEarlyFromDoStep", "false"))

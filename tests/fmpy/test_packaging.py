@@ -12,7 +12,9 @@ import subprocess
 import zipfile
 
 import pytest
-from fmpy import read_model_description, simulate_fmu
+from fmpy import extract, read_model_description, simulate_fmu
+from fmpy.fmi2 import FMU2Slave, fmi2Terminated
+from fmpy.fmi3 import FMU3Slave
 from fmpy.validation import validate_fmu
 
 from rig import tool
@@ -43,7 +45,10 @@ def test_fmpy_validates_the_example_and_reads_its_identifier(toy_dir, name, vers
     md = read_model_description(path)
     assert md.fmiVersion == version
     assert md.coSimulation.modelIdentifier == "Toy"
-    assert [v.name for v in md.modelVariables if v.name != "time"] == ["u", "gain", "x0", "x"]
+    assert [v.name for v in md.modelVariables if v.name != "time"] == ["u", "gain", "x0", "x", "x_max"]
+    # Declared by the model (Model::CAPABILITIES), not by the layer.
+    assert md.coSimulation.canGetAndSetFMUstate is True
+    assert md.coSimulation.canSerializeFMUstate is False
 
 
 @pytest.mark.parametrize("name", ["Toy.fmu", "Toy-fmi3.fmu"])
@@ -86,3 +91,58 @@ def test_a_bad_calibration_is_refused_by_the_models_own_parser(tmp_path):
     # The message is calibration_file::parse's, through the metadata symbol.
     assert f"{cal}: unknown key or table 'wrong'" in p.stderr, p.stderr
     assert not out.exists()
+
+
+def _slave(toy_dir, name, cls, tmp_path):
+    path = toy_dir / name
+    md = read_model_description(str(path))
+    unzip = extract(str(path), unzipdir=str(tmp_path / name))
+    slave = cls(guid=md.guid, unzipDirectory=unzip, modelIdentifier="Toy", instanceName="toy")
+    vr = {v.name: v.valueReference for v in md.modelVariables}
+    return md, slave, vr
+
+
+def test_the_models_terminate_request_reaches_an_fmi2_importer(toy_dir, tmp_path, capsys):
+    # u = 1 m/s, x_max = 0.5 m: x = 0.25 m after one step of 0.25 s (no
+    # request yet), 0.5 m after two (x >= x_max: the model asks to stop).
+    md, s, vr = _slave(toy_dir, "Toy.fmu", FMU2Slave, tmp_path)
+    s.instantiate()
+    try:
+        s.setupExperiment(startTime=0.0)
+        s.enterInitializationMode()
+        s.setReal([vr["u"], vr["x_max"]], [1.0, 0.5])
+        s.exitInitializationMode()
+        s.doStep(0.0, 0.25)
+        assert s.getBooleanStatus(fmi2Terminated) is False
+        s.doStep(0.25, 0.25)
+        assert s.getReal([vr["x"]]) == [0.5]
+        assert s.getBooleanStatus(fmi2Terminated) is True
+        # Copying a state is declared, serializing it is not: refused (an
+        # error, so the instance is in Error afterwards and is only freed).
+        state = s.getFMUstate()
+        s.setFMUstate(state)
+        with pytest.raises(Exception):
+            s.serializeFMUstate(state)
+        assert 'fmi2SerializedFMUstateSize: Toy declares canSerializeFMUstate="false"' in capsys.readouterr().out
+    finally:
+        s.freeInstance()
+
+
+def test_the_models_terminate_request_reaches_an_fmi3_importer(toy_dir, tmp_path, capsys):
+    md, s, vr = _slave(toy_dir, "Toy-fmi3.fmu", FMU3Slave, tmp_path)
+    s.instantiate()
+    try:
+        s.enterInitializationMode(startTime=0.0)
+        s.setFloat64([vr["u"], vr["x_max"]], [1.0, 0.5])
+        s.exitInitializationMode()
+        _, terminate, _, _ = s.doStep(0.0, 0.25)
+        assert terminate is False
+        _, terminate, _, last = s.doStep(0.25, 0.25)
+        assert (terminate, last) == (True, 0.5)
+        state = s.getFMUState()
+        s.setFMUState(state)
+        with pytest.raises(Exception):
+            s.serializeFMUState(state)
+        assert 'fmi3SerializedFMUStateSize: Toy declares canSerializeFMUState="false"' in capsys.readouterr().out
+    finally:
+        s.freeInstance()

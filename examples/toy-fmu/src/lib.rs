@@ -9,8 +9,17 @@
 //!
 //! The step is exact for an input held over the step (the importer's
 //! zero-order hold): x(t + h) = x(t) + gain·u·h.
+//!
+//! It also shows two declarations of the `Model` trait that the layer
+//! reads: the model asks to end the simulation once x reaches `x_max`
+//! (`wants_to_terminate`), and it declares that its states cannot be
+//! serialized (`CAPABILITIES`), so both model descriptions say
+//! `canSerializeFMUstate="false"` and the serialize functions refuse.
 use fmi2::variables::units;
-use fmi2::{DefaultExperiment, Fmi2Error, Fmi2Result, InstantiateContext, Log, Model, ModelInfo, Variability, Variable};
+use fmi2::{
+    Capabilities, DefaultExperiment, Fmi2Error, Fmi2Result, InstantiateContext, Log, Model, ModelInfo, Variability,
+    Variable,
+};
 use serde::{Deserialize, Serialize};
 
 #[derive(Clone, Serialize, Deserialize)]
@@ -23,6 +32,8 @@ pub struct Toy {
     x0: f64,
     /// State and output, m.
     x: f64,
+    /// The model asks to stop once x reaches it, m.
+    x_max: f64,
 }
 
 type V = Variable<Toy>;
@@ -41,6 +52,9 @@ static VARIABLES: &[V] = &[
     V::real_output("x", 3, |m| m.x)
         .unit("m")
         .describe("The integral of gain*u from the start time"),
+    V::real_param("x_max", 4, Variability::Fixed, |m| m.x_max, |m, v| m.x_max = v)
+        .unit("m")
+        .describe("The model asks the importer to stop once x reaches it"),
 ];
 
 impl Model for Toy {
@@ -65,6 +79,11 @@ zero-order-hold input), starting from x0.\n\nAn example of an FMU crate wired on
         units: units::STANDARD,
     };
 
+    const CAPABILITIES: Capabilities = Capabilities {
+        serialize_fmu_state: false,
+        ..Capabilities::ALL
+    };
+
     fn variables() -> &'static [Variable<Self>] {
         VARIABLES
     }
@@ -75,6 +94,7 @@ zero-order-hold input), starting from x0.\n\nAn example of an FMU crate wired on
             gain: 1.0,
             x0: 0.0,
             x: 0.0,
+            x_max: 1e3,
         })
     }
 
@@ -90,6 +110,10 @@ zero-order-hold input), starting from x0.\n\nAn example of an FMU crate wired on
         self.x += self.gain * self.u * h;
         Ok(())
     }
+
+    fn wants_to_terminate(&self) -> bool {
+        self.x >= self.x_max
+    }
 }
 
 fmi2::export_fmu!(Toy);
@@ -104,7 +128,12 @@ mod tests {
     fn the_table_is_valid_and_the_descriptions_are_written() {
         let xml2 = fmi2::xml::model_description::<Toy>().unwrap();
         assert!(xml2.contains("modelIdentifier=\"Toy\""), "{xml2}");
+        // The declared capabilities, in each standard's spelling.
+        assert!(xml2.contains("canSerializeFMUstate=\"false\""), "{xml2}");
+        assert!(xml2.contains("canGetAndSetFMUstate=\"true\""), "{xml2}");
         let xml3 = fmi3::xml::model_description::<Toy>().unwrap();
         assert!(xml3.contains("fmiVersion=\"3.0\""), "{xml3}");
+        assert!(xml3.contains("canSerializeFMUState=\"false\""), "{xml3}");
+        assert!(xml3.contains("canGetAndSetFMUState=\"true\""), "{xml3}");
     }
 }
