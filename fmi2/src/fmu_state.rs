@@ -10,8 +10,11 @@
 //! and is refused with a message, never dereferenced. The states the importer
 //! did not free go with the instance, since freeing an instance frees "all
 //! the allocated memory" (FMI 2.0.4 §2.1.6).
-use crate::status::{Fmi2Error, Fmi2Result};
+use crate::serialize;
+use crate::status::{Fmi2Error, Fmi2Res, Fmi2Result};
+use serde::{de::DeserializeOwned, Serialize};
 use std::collections::HashMap;
+use uuid::Uuid;
 
 /// An FMU-state pointer as a value: what the shims make of the importer's
 /// pointer, and what they hand back.
@@ -133,6 +136,47 @@ impl<T> StateRegistry<T> {
             None => Err(self.refuse(Some(h))),
         }
     }
+}
+
+/// The serialized form of a state: the envelope of [`crate::serialize`]
+/// (magic, format version, `id`, length, CRC-32) around its postcard
+/// payload. `id` is the model's GUID (FMI 2.0) or instantiation token
+/// (FMI 3.0), so a blob is only accepted by the FMU that wrote it.
+pub fn encode<S: Serialize>(id: &Uuid, state: &S) -> Fmi2Result<Vec<u8>> {
+    let payload = postcard::to_stdvec(state)
+        .map_err(|e| Fmi2Error::error(format!("the model state cannot be serialized: {e}")))?;
+    Ok(serialize::encode(id, &payload))
+}
+
+/// The state a blob of [`encode`] holds, after its envelope is checked and
+/// its payload read to the last byte.
+pub fn decode<S: DeserializeOwned>(id: &Uuid, blob: &[u8], model_name: &str) -> Fmi2Result<S> {
+    let payload = serialize::decode(id, blob).map_err(Fmi2Error::Error)?;
+    let (state, rest): (S, &[u8]) = postcard::take_from_bytes(payload).map_err(|e| {
+        Fmi2Error::error(format!("serialized state does not decode as a {model_name} state: {e}"))
+    })?;
+    if !rest.is_empty() {
+        return Err(Fmi2Error::error(format!(
+            "serialized state has {} unread payload bytes",
+            rest.len()
+        )));
+    }
+    Ok(state)
+}
+
+/// Copies a blob into the importer's buffer, which must have exactly the
+/// size announced by `size_function` (the standard's
+/// `SerializedFMUstateSize`).
+pub fn copy_out(blob: &[u8], out: &mut [u8], size_function: &str) -> Fmi2Result {
+    if out.len() != blob.len() {
+        return Err(Fmi2Error::error(format!(
+            "size = {} bytes, but this state takes {} bytes (see {size_function})",
+            out.len(),
+            blob.len()
+        )));
+    }
+    out.copy_from_slice(blob);
+    Ok(Fmi2Res::Ok)
 }
 
 #[cfg(test)]

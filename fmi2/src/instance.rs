@@ -3,9 +3,8 @@
 //! [`Fmi2Result`]; the shims add the function name to the message, log it and
 //! update the state (`fmi2Error` → Error, `fmi2Fatal` → Fatal, FMI 2.0.4 §2.1.3).
 use crate::clock::SimTime;
-use crate::fmu_state::{StateHandle, StateRegistry, FMI2_NAMES};
+use crate::fmu_state::{self, StateHandle, StateRegistry, FMI2_NAMES};
 use crate::logging::{c_string, Log, LogFilter, Logger};
-use crate::serialize;
 use crate::state::{is_allowed, Function, State};
 use crate::status::{Fmi2Error, Fmi2Res, Fmi2Result};
 use crate::types::{fmi2CallbackFunctions, fmi2CoSimulation, fmi2ModelExchange, fmi2Status};
@@ -683,18 +682,12 @@ impl<M: Model> Instance<M> {
         Ok(Fmi2Res::Ok)
     }
 
-    fn encode(&self, snap: &Snapshot<M>) -> Fmi2Result<Vec<u8>> {
-        let payload = postcard::to_stdvec(snap)
-            .map_err(|e| Fmi2Error::error(format!("the model state cannot be serialized: {e}")))?;
-        Ok(serialize::encode(&self.guid, &payload))
-    }
-
     /// `fmi2SerializedFMUstateSize`.
     pub fn serialized_size(&mut self, h: Option<StateHandle>) -> Fmi2Result<usize> {
         self.check(Function::SerializedFMUstateSize)?;
         Capabilities::require(M::CAPABILITIES.serialize_fmu_state, M::INFO.model_name, "canSerializeFMUstate")?;
         let snap = self.states.get(h)?;
-        Ok(self.encode(snap)?.len())
+        Ok(fmu_state::encode(&self.guid, snap)?.len())
     }
 
     /// `fmi2SerializeFMUstate` into a buffer of exactly the announced size.
@@ -702,16 +695,8 @@ impl<M: Model> Instance<M> {
         self.check(Function::SerializeFMUstate)?;
         Capabilities::require(M::CAPABILITIES.serialize_fmu_state, M::INFO.model_name, "canSerializeFMUstate")?;
         let snap = self.states.get(h)?;
-        let blob = self.encode(snap)?;
-        if out.len() != blob.len() {
-            return Err(Fmi2Error::error(format!(
-                "size = {} bytes, but this state takes {} bytes (see fmi2SerializedFMUstateSize)",
-                out.len(),
-                blob.len()
-            )));
-        }
-        out.copy_from_slice(&blob);
-        Ok(Fmi2Res::Ok)
+        let blob = fmu_state::encode(&self.guid, snap)?;
+        fmu_state::copy_out(&blob, out, "fmi2SerializedFMUstateSize")
     }
 
     /// `fmi2DeSerializeFMUstate`: checks the envelope, decodes the payload and
@@ -723,20 +708,7 @@ impl<M: Model> Instance<M> {
     ) -> Fmi2Result<StateHandle> {
         self.check(Function::DeSerializeFMUstate)?;
         Capabilities::require(M::CAPABILITIES.serialize_fmu_state, M::INFO.model_name, "canSerializeFMUstate")?;
-        let payload = serialize::decode(&self.guid, blob).map_err(Fmi2Error::Error)?;
-        let (snap, rest): (Snapshot<M>, &[u8]) =
-            postcard::take_from_bytes(payload).map_err(|e| {
-                Fmi2Error::error(format!(
-                    "serialized state does not decode as a {} state: {e}",
-                    M::INFO.model_name
-                ))
-            })?;
-        if !rest.is_empty() {
-            return Err(Fmi2Error::error(format!(
-                "serialized state has {} unread payload bytes",
-                rest.len()
-            )));
-        }
+        let snap = fmu_state::decode(&self.guid, blob, M::INFO.model_name)?;
         self.states.store(existing, snap)
     }
 

@@ -18,9 +18,9 @@ use fmi2::logging::{
 };
 use fmi2::types::fmi2Status;
 use fmi2::variables::{Access, Causality, VarType, Variable};
-use fmi2::{serialize, Capabilities, Fmi2Error, Fmi2Res, Fmi2Result, InstantiateContext, Log, Model};
+use fmi2::{Capabilities, Fmi2Error, Fmi2Res, Fmi2Result, InstantiateContext, Log, Model};
 use serde::{Deserialize, Serialize};
-use fmi2::fmu_state::{StateHandle, StateNames, StateRegistry};
+use fmi2::fmu_state::{self, StateHandle, StateNames, StateRegistry};
 use std::ffi::CString;
 use std::path::PathBuf;
 use uuid::Uuid;
@@ -649,20 +649,12 @@ impl<M: Model> Instance<M> {
         Ok(Fmi2Res::Ok)
     }
 
-    /// The blob: the FMI 2.0 layer's envelope (magic, version, token, length,
-    /// CRC-32) around the postcard payload of the snapshot.
-    fn encode(&self, snap: &Snapshot<M>) -> Fmi2Result<Vec<u8>> {
-        let payload = postcard::to_stdvec(snap)
-            .map_err(|e| Fmi2Error::error(format!("the model state cannot be serialized: {e}")))?;
-        Ok(serialize::encode(&self.token, &payload))
-    }
-
     /// `fmi3SerializedFMUStateSize`.
     pub fn serialized_size(&mut self, h: Option<StateHandle>) -> Fmi2Result<usize> {
         self.check(Function::SerializedFMUStateSize)?;
         Capabilities::require(M::CAPABILITIES.serialize_fmu_state, M::INFO.model_name, "canSerializeFMUState")?;
         let snap = self.states.get(h)?;
-        Ok(self.encode(snap)?.len())
+        Ok(fmu_state::encode(&self.token, snap)?.len())
     }
 
     /// `fmi3SerializeFMUState` into a buffer of exactly the announced size.
@@ -670,16 +662,8 @@ impl<M: Model> Instance<M> {
         self.check(Function::SerializeFMUState)?;
         Capabilities::require(M::CAPABILITIES.serialize_fmu_state, M::INFO.model_name, "canSerializeFMUState")?;
         let snap = self.states.get(h)?;
-        let blob = self.encode(snap)?;
-        if out.len() != blob.len() {
-            return Err(Fmi2Error::error(format!(
-                "size = {} bytes, but this state takes {} bytes (see fmi3SerializedFMUStateSize)",
-                out.len(),
-                blob.len()
-            )));
-        }
-        out.copy_from_slice(&blob);
-        Ok(Fmi2Res::Ok)
+        let blob = fmu_state::encode(&self.token, snap)?;
+        fmu_state::copy_out(&blob, out, "fmi3SerializedFMUStateSize")
     }
 
     /// `fmi3DeserializeFMUState`: checks the envelope, decodes the payload
@@ -691,20 +675,7 @@ impl<M: Model> Instance<M> {
     ) -> Fmi2Result<StateHandle> {
         self.check(Function::DeserializeFMUState)?;
         Capabilities::require(M::CAPABILITIES.serialize_fmu_state, M::INFO.model_name, "canSerializeFMUState")?;
-        let payload = serialize::decode(&self.token, blob).map_err(Fmi2Error::Error)?;
-        let (snap, rest): (Snapshot<M>, &[u8]) =
-            postcard::take_from_bytes(payload).map_err(|e| {
-                Fmi2Error::error(format!(
-                    "serialized state does not decode as a {} state: {e}",
-                    M::INFO.model_name
-                ))
-            })?;
-        if !rest.is_empty() {
-            return Err(Fmi2Error::error(format!(
-                "serialized state has {} unread payload bytes",
-                rest.len()
-            )));
-        }
+        let snap = fmu_state::decode(&self.token, blob, M::INFO.model_name)?;
         self.states.store(existing, snap)
     }
 
