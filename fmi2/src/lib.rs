@@ -19,10 +19,17 @@
 //! the model description ([`xml`]), the GUID, the documentation ([`docs`])
 //! and the get/set dispatch all come from that table.
 //!
-//! FMU states ([`serialize`]) are boxed copies of the instance state;
-//! serialized they carry magic bytes, a format version, the model's GUID,
-//! the payload length and a CRC-32, so foreign or damaged blobs are refused
-//! with a message.
+//! FMU states ([`fmu_state`], shared with the FMI 3.0 layer) are boxed
+//! copies of the instance state that the instance owns; the importer's
+//! pointer is only looked up among them, never dereferenced. Serialized
+//! ([`serialize`]) they carry magic bytes, a format version, the model's
+//! GUID, the payload length and a CRC-32, so foreign or damaged blobs are
+//! refused with a message.
+//!
+//! What a model can do ([`Capabilities`]), whether it asks to stop
+//! ([`Model::wants_to_terminate`]) and what it ships in `resources/`
+//! ([`Model::default_resources`]) are declared by the model; the XML, the
+//! instance and the packager read them.
 //!
 //! ## Using it
 //!
