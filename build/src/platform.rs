@@ -105,7 +105,8 @@ impl Platform {
     /// cargo's registry written as `.` and `cargo` in whatever paths remain
     /// (panic locations), so no build-machine path ships. On Windows the C
     /// runtime and winpthreads are linked in (`crt-static`), so the DLL
-    /// imports only system DLLs.
+    /// imports only system DLLs. `--cfg fmu_shipped` leaves out the
+    /// packaging metadata, which only the host build needs.
     pub fn config(&self, root: &Path) -> Vec<String> {
         let mut flags = vec![
             "-C".to_owned(),
@@ -114,6 +115,10 @@ impl Platform {
             "strip=symbols".to_owned(),
             format!("--remap-path-prefix={}=.", root.display()),
             format!("--remap-path-prefix={}=cargo", cargo_home().display()),
+            // No packaging metadata symbol (fmu_metadata::export_metadata!):
+            // it is read from the host build only.
+            "--cfg".to_owned(),
+            "fmu_shipped".to_owned(),
         ];
         if self.os == Os::Windows {
             flags.extend(["-C".to_owned(), "target-feature=+crt-static".to_owned()]);

@@ -217,24 +217,38 @@ pub unsafe fn ask(entry: Entry, query: &Query, input: &[u8]) -> Result<Option<Ve
 /// a `#[no_mangle]` function in an rlib dependency is not reliably exported),
 /// answering with `$answer`, a `fn(Query, &[u8]) -> Option<Result<Vec<u8>,
 /// String>>` (e.g. `fmi3::package_metadata::<Model>`). Once per binary.
+///
+/// Only the host build has it: `fmu-build` compiles the shipped platforms
+/// with `--cfg fmu_shipped` (build/src/platform.rs), which leaves the symbol
+/// and the model-description writers behind it out, so the shipped binaries
+/// export exactly the FMI (and C API) functions and stay as small as before.
 #[macro_export]
 macro_rules! export_metadata {
     ($answer:expr) => {
-        /// The packaging metadata `fmu-build` reads (crate `fmu-metadata`).
-        ///
-        /// # Safety
-        /// The contract of `fmu_metadata::Entry`.
-        #[no_mangle]
-        pub unsafe extern "C" fn fmu_build_metadata(
-            query: *const u8,
-            query_len: usize,
-            input: *const u8,
-            input_len: usize,
-            sink: $crate::Sink,
-            ctx: *mut ::std::ffi::c_void,
-        ) -> i32 {
-            // SAFETY: the caller's contract is `serve`'s.
-            unsafe { $crate::serve(query, query_len, input, input_len, sink, ctx, $answer) }
+        // The module carries the allow: `fmu_shipped` is a cfg of the
+        // packager, unknown to cargo's list of the crate's cfgs.
+        #[allow(unexpected_cfgs)]
+        mod __fmu_metadata {
+            #[allow(unused_imports)]
+            use super::*;
+
+            /// The packaging metadata `fmu-build` reads (crate `fmu-metadata`).
+            ///
+            /// # Safety
+            /// The contract of `fmu_metadata::Entry`.
+            #[cfg(not(fmu_shipped))]
+            #[no_mangle]
+            pub unsafe extern "C" fn fmu_build_metadata(
+                query: *const u8,
+                query_len: usize,
+                input: *const u8,
+                input_len: usize,
+                sink: $crate::Sink,
+                ctx: *mut ::std::ffi::c_void,
+            ) -> i32 {
+                // SAFETY: the caller's contract is `serve`'s.
+                unsafe { $crate::serve(query, query_len, input, input_len, sink, ctx, $answer) }
+            }
         }
     };
 }
@@ -275,7 +289,7 @@ mod tests {
 
     #[test]
     fn answers_errors_unknown_queries_and_panics_cross_the_call() {
-        let entry: Entry = fmu_build_metadata;
+        let entry: Entry = __fmu_metadata::fmu_build_metadata;
         let ask = |q: Query, input: &[u8]| unsafe { ask(entry, &q, input) };
         assert_eq!(ask(Query::ModelIdentifier, b""), Ok(Some(b"Toy".to_vec())));
         assert_eq!(ask(Query::CheckResource("a.toml"), b"ok"), Ok(Some(Vec::new())));
@@ -293,7 +307,7 @@ mod tests {
         let mut out = Vec::new();
         let q = [0xff_u8, 0xfe];
         let code = unsafe {
-            fmu_build_metadata(
+            __fmu_metadata::fmu_build_metadata(
                 q.as_ptr(),
                 q.len(),
                 std::ptr::null(),
