@@ -1,6 +1,6 @@
 //! The P1 sensor's zero offset, `calib.P1_offset`: subtracted from every P1
 //! reading, so that F_a = A_eff (P1 − P2) (Eq. 25) sees the true pressure.
-mod common;
+use mechanoreception_testplant as common;
 
 use common::{boyle_p2, grasp_scenario};
 use estimator::{Estimator, Input, Output, Params};

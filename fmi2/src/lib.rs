@@ -19,10 +19,17 @@
 //! the model description ([`xml`]), the GUID, the documentation ([`docs`])
 //! and the get/set dispatch all come from that table.
 //!
-//! FMU states ([`serialize`]) are boxed copies of the instance state;
-//! serialized they carry magic bytes, a format version, the model's GUID,
-//! the payload length and a CRC-32, so foreign or damaged blobs are refused
-//! with a message.
+//! FMU states ([`fmu_state`], shared with the FMI 3.0 layer) are boxed
+//! copies of the instance state that the instance owns; the importer's
+//! pointer is only looked up among them, never dereferenced. Serialized
+//! ([`serialize`]) they carry magic bytes, a format version, the model's
+//! GUID, the payload length and a CRC-32, so foreign or damaged blobs are
+//! refused with a message.
+//!
+//! What a model can do ([`Capabilities`]), whether it asks to stop
+//! ([`Model::wants_to_terminate`]) and what it ships in `resources/`
+//! ([`Model::default_resources`]) are declared by the model; the XML, the
+//! instance and the packager read them.
 //!
 //! ## Using it
 //!
@@ -59,9 +66,13 @@
 
 // `!(x >= min)` is used on purpose: NaN must fail every check.
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
+// Every unsafe operation, even inside an `unsafe fn`, sits in its own
+// `unsafe` block with the reason it is sound.
+#![deny(unsafe_op_in_unsafe_fn)]
 
 pub mod clock;
 pub mod docs;
+pub mod fmu_state;
 pub mod instance;
 pub mod logging;
 pub mod serialize;
@@ -114,6 +125,61 @@ pub struct ModelInfo {
     pub units: &'static [Unit],
 }
 
+/// What a model can do, declared once by the model ([`Model::CAPABILITIES`])
+/// and read by the model descriptions of both standards and by the
+/// instances, which refuse what the model does not declare. What the layer
+/// itself never does (asynchronous steps, input interpolation, directional
+/// derivatives, event mode) is not a model's choice and is not here.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Capabilities {
+    /// `canHandleVariableCommunicationStepSize`: the model accepts a
+    /// different step size at every `DoStep`.
+    pub variable_step_size: bool,
+    /// `canGetAndSetFMUstate` (FMI 3.0: `canGetAndSetFMUState`): its state
+    /// may be copied and restored (the get, set and free functions).
+    pub get_and_set_fmu_state: bool,
+    /// `canSerializeFMUstate` (`canSerializeFMUState`): a copied state may be
+    /// serialized and deserialized.
+    pub serialize_fmu_state: bool,
+    /// `canBeInstantiatedOnlyOncePerProcess`.
+    pub only_once_per_process: bool,
+    /// `needsExecutionTool`.
+    pub needs_execution_tool: bool,
+}
+
+impl Capabilities {
+    /// Everything the layer offers: what a model that is one plain value
+    /// (the [`Model`] bounds) can always do.
+    pub const ALL: Capabilities = Capabilities {
+        variable_step_size: true,
+        get_and_set_fmu_state: true,
+        serialize_fmu_state: true,
+        only_once_per_process: false,
+        needs_execution_tool: false,
+    };
+
+    /// `Ok` when `declared`, else the refusal of a function the model
+    /// description says is not available (`attribute` as written there).
+    pub fn require(declared: bool, model_name: &str, attribute: &str) -> Fmi2Result<()> {
+        if declared {
+            Ok(())
+        } else {
+            Err(Fmi2Error::error(format!(
+                "{model_name} declares {attribute}=\"false\" in its model description"
+            )))
+        }
+    }
+}
+
+/// The text of a boolean attribute.
+pub fn xml_bool(b: bool) -> &'static str {
+    if b {
+        "true"
+    } else {
+        "false"
+    }
+}
+
 /// What `fmi2Instantiate` tells the model.
 #[derive(Clone, Debug, Default)]
 pub struct InstantiateContext {
@@ -134,6 +200,9 @@ pub struct InstantiateContext {
 pub trait Model: Clone + Serialize + DeserializeOwned + 'static {
     /// Model name, identifier, units, default experiment, documentation.
     const INFO: ModelInfo;
+
+    /// What the model can do; the default is everything the layer offers.
+    const CAPABILITIES: Capabilities = Capabilities::ALL;
 
     /// The variable table.
     fn variables() -> &'static [Variable<Self>];
@@ -166,10 +235,36 @@ pub trait Model: Clone + Serialize + DeserializeOwned + 'static {
     /// `Err(Fmi2Error::Discard)` leaves the instance in StepFailed.
     fn do_step(&mut self, t_end: f64, h: f64, log: &Log) -> Fmi2Result<()>;
 
+    /// Whether the model asks the importer to end the simulation, read after
+    /// each step: `fmi2GetBooleanStatus(fmi2Terminated)` and the
+    /// `terminateSimulation` output of `fmi3DoStep`. The default never asks.
+    fn wants_to_terminate(&self) -> bool {
+        false
+    }
+
     /// `fmi2Terminate`.
     fn terminate(&mut self, log: &Log) -> Fmi2Result<()> {
         let _ = log;
         Ok(())
+    }
+
+    /// The files the package ships in `resources/` unless the packager is
+    /// given others: (path inside `resources/`, contents). The default is
+    /// none.
+    fn default_resources() -> Vec<(&'static str, Vec<u8>)> {
+        Vec::new()
+    }
+
+    /// Checks `contents` as `resources/<name>` the way instantiation will
+    /// read it, so that the packager refuses a bad file instead of the
+    /// user's simulator. The default refuses every name: a model that reads
+    /// no resources has none to replace.
+    fn check_resource(name: &str, contents: &[u8]) -> Result<(), String> {
+        let _ = contents;
+        Err(format!(
+            "resources/{name} is not a file {} reads",
+            Self::INFO.model_identifier
+        ))
     }
 }
 

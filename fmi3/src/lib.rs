@@ -30,8 +30,12 @@
 
 // `!(x >= min)` is used on purpose: NaN must fail every check.
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
+// Every unsafe operation, even inside an `unsafe fn`, sits in its own
+// `unsafe` block with the reason it is sound.
+#![deny(unsafe_op_in_unsafe_fn)]
 
 pub mod instance;
+pub mod package;
 pub mod shims;
 pub mod state;
 pub mod types;
@@ -39,6 +43,7 @@ pub mod xml;
 
 pub use fmi2::Model;
 pub use instance::{token, token_uuid, Instance};
+pub use package::package_metadata;
 
 /// Expands every FMI 3.0 function for `$model` as `#[no_mangle] pub unsafe
 /// extern "C"` items in the invoking crate (the one built as the `cdylib`),
