@@ -1,7 +1,8 @@
 //! Packaging step: builds the two FMU shared libraries for every platform
 //! they ship for and writes `target/fmu/Mechanoreception.fmu` and
 //! `target/fmu/GripperPlant.fmu` (FMI 2.0), and their FMI 3.0 siblings
-//! `*-fmi3.fmu`, each holding one binary per platform.
+//! `*-fmi3.fmu`, each holding one binary per platform, and the gripper cell
+//! as an SSP system, `target/fmu/GraspCell.ssp` (see `ssp.rs`).
 //!
 //! The model description and documentation come from the model crates
 //! themselves (their variable tables), so the package cannot disagree with
@@ -18,6 +19,7 @@ use std::process::{Command, ExitCode};
 
 mod models;
 mod platform;
+mod ssp;
 
 use platform::Platform;
 
@@ -291,6 +293,8 @@ fn run(cli: Cli) -> Result<(), String> {
             println!("wrote {} ({})", path.display(), folders.join(", "));
         }
     }
+    // The gripper cell as an SSP system, from the FMI 2.0 packages just written.
+    println!("wrote {}", ssp::write_grasp_cell(&out)?.display());
     Ok(())
 }
 
