@@ -16,8 +16,9 @@
 //!   input connector fanned out to both components, but libcosim (the
 //!   importer this file is for; `libcosimpy` 0.0.6) refuses any connection
 //!   without a `startElement` ("No such node (<xmlattr>.startElement)"), so
-//!   the system leaves these inputs open and the SSD's description says that
-//!   a master must drive each of them with the same value on both components;
+//!   the system leaves these inputs open (no connector) and the SSD's
+//!   description says that a master must drive each of them with the same
+//!   value on both components;
 //! - an estimator input with neither is an error: it would be left open;
 //! - parameters that make the pair consistent are bound on the estimator
 //!   (`PAIRED`): the plant's sensors report gauge pressure (`sensor.gauge`),
@@ -268,12 +269,17 @@ fn connector(w: &mut XmlWriter, v: &Var) -> std::io::Result<()> {
     Ok(())
 }
 
-/// The connectors a component shows: its inputs and outputs (what a system
-/// connects), and the parameters the system binds.
+/// The connectors a component shows: every output (so an importer can
+/// record it), the inputs that are connected, and the parameters the system
+/// binds. An open input gets no connector: fmpy's SSP master (0.3.32) traces
+/// every input connector to a connection and fails on one that has none
+/// (`UnboundLocalError: cannot access local variable 'start_p'`), and an
+/// input without a connector keeps the value the master sets on the FMU.
 fn component(
     w: &mut XmlWriter,
     (name, fmu): (&str, &str),
     d: &Description,
+    connected: &[&str],
     bound: &[(String, String, String)],
 ) -> std::io::Result<()> {
     let source = format!("resources/{fmu}");
@@ -286,7 +292,12 @@ fn component(
                 .write_inner_content(|w| {
                     for v in &d.variables {
                         let is_bound = bound.iter().any(|(n, _, _)| *n == v.name);
-                        if v.causality == "input" || v.causality == "output" || is_bound {
+                        let shown = match v.causality.as_str() {
+                            "output" => true,
+                            "input" => connected.contains(&v.name.as_str()),
+                            _ => is_bound,
+                        };
+                        if shown {
                             connector(w, v)?;
                         }
                     }
@@ -383,8 +394,13 @@ pub fn system_structure(plant: &Description, est: &Description) -> Result<String
                     .with_attribute(("description", description.as_str()))
                     .write_inner_content(|w| {
                         w.create_element("ssd:Elements").write_inner_content(|w| {
-                            component(w, PLANT, plant, &[])?;
-                            component(w, ESTIMATOR, est, &cell.estimator_parameters)?;
+                            let inputs: Vec<&str> = cell
+                                .connections
+                                .iter()
+                                .map(|c| c.to.name.as_str())
+                                .collect();
+                            component(w, PLANT, plant, &[], &[])?;
+                            component(w, ESTIMATOR, est, &inputs, &cell.estimator_parameters)?;
                             Ok::<(), std::io::Error>(())
                         })?;
                         w.create_element("ssd:Connections")
@@ -693,6 +709,17 @@ mod tests {
             assert_eq!(kind(se, sc).as_deref(), Some("output"));
             assert_eq!(kind(ee, ec).as_deref(), Some("input"));
         }
+        // Open inputs (the shared valve command) have no connector on either side.
+        assert!(
+            connectors.iter().all(|(_, n, _)| n != "valve_inflate"),
+            "{connectors:?}"
+        );
+        assert!(connectors.contains(&("plant".into(), "true_y".into(), "output".into())));
+        assert!(connectors.contains(&(
+            "estimator".into(),
+            "gauge_inputs".into(),
+            "parameter".into()
+        )));
         assert!(
             ssd.contains(r#"<ssv:Parameter name="gauge_inputs">"#),
             "{ssd}"
