@@ -28,6 +28,30 @@ pub struct Mechanoreception {
     pub clock: Option<TickClock>,
     /// Outputs after the last internal period (zero before initialization).
     pub out: Output<f64>,
+    /// The implausible-absolute-pressure warning was logged (once per
+    /// instance; not part of a serialized state, so a restored instance may
+    /// warn once more).
+    #[serde(skip)]
+    pub warned_gauge: bool,
+}
+
+/// Below this an input declared absolute (`gauge_inputs` false) cannot be a
+/// chamber pressure of this gripper: the active chamber is fed from the
+/// supply and exhausted to the atmosphere, and Boyle's law keeps the sealed
+/// chamber within about 0.8-1.2 P0 over the slider's stroke (Eq. 22 with
+/// y in stop.y_min..stop.y_max), so both stay near 100 kPa absolute. A gauge
+/// reading of either chamber at rest is near 0, far below it.
+pub const IMPLAUSIBLE_ABSOLUTE_PA: f64 = 20e3;
+
+/// The one warning for gauge readings fed to absolute inputs, which is what
+/// connecting GripperPlant's P1, P2 (gauge by default, sensor.gauge) to
+/// these inputs by name gives unless gauge_inputs is set.
+#[cold]
+fn warn_gauge_as_absolute(log: &Log, name: &str, value: f64) {
+    log.warning(&format!(
+        "{name} = {value} Pa is not a plausible absolute pressure (below {} kPa; both chambers stay near          atmospheric): it looks like a gauge reading. Set the parameter gauge_inputs = true if the sensors          report gauge pressure (GripperPlant's P1 and P2 do by default, sensor.gauge = true); until then          y and F_e are wrong. Logged once per instance.",
+        IMPLAUSIBLE_ABSOLUTE_PA / 1e3
+    ));
 }
 
 const fn u(name: &'static str, kg: i8, m: i8, s: i8) -> Unit {
@@ -125,7 +149,9 @@ through where the object was).
 Inputs are held constant over a communication step. Inside fmi2DoStep the estimator runs at its \
 fixed period observer.dt: a step of any length runs the whole periods that fall into it and carries \
 the remainder to the next step, so no time is lost or gained however the importer chooses its steps. \
-Outputs are those after the last internal period. Pressures are absolute unless gauge_inputs is set. \
+Outputs are those after the last internal period. Pressures are absolute unless gauge_inputs is set; \
+an input below 20 kPa while they are declared absolute is a gauge reading (GripperPlant's sensors are \
+gauge by default) and is logged once as a warning that names gauge_inputs. \
 Parameters are validated when initialization ends; tunable ones may be changed while stepping and are \
 validated again, keeping the old value if the new one is refused. An optional resources/calibration.toml \
 with a [calib] table overrides the calibration defaults at instantiation.
@@ -155,6 +181,7 @@ impl Mechanoreception {
             est: None,
             clock: None,
             out: Output::default(),
+            warned_gauge: false,
         };
         Ok((model, origin))
     }
@@ -286,6 +313,15 @@ impl Model for Mechanoreception {
             )));
         }
         self.input.dt = clock.dt;
+        if !self.params.gauge_inputs && !self.warned_gauge {
+            let low = [("P1", self.input.p1), ("P2", self.input.p2)]
+                .into_iter()
+                .find(|(_, p)| *p < IMPLAUSIBLE_ABSOLUTE_PA);
+            if let Some((name, p)) = low {
+                self.warned_gauge = true;
+                warn_gauge_as_absolute(log, name, p);
+            }
+        }
         // The inputs are held over the step: one new reading, checked once
         // against the time since the previous one (the supervision's clock).
         let readings = est.check_readings(&self.input, h);
