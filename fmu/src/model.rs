@@ -49,7 +49,10 @@ pub const IMPLAUSIBLE_ABSOLUTE_PA: f64 = 20e3;
 #[cold]
 fn warn_gauge_as_absolute(log: &Log, name: &str, value: f64) {
     log.warning(&format!(
-        "{name} = {value} Pa is not a plausible absolute pressure (below {} kPa; both chambers stay near          atmospheric): it looks like a gauge reading. Set the parameter gauge_inputs = true if the sensors          report gauge pressure (GripperPlant's P1 and P2 do by default, sensor.gauge = true); until then          y and F_e are wrong. Logged once per instance.",
+        "{name} = {value} Pa is not a plausible absolute pressure (below {} kPa; both chambers stay near \
+         atmospheric): it looks like a gauge reading. Set the parameter gauge_inputs = true if the sensors \
+         report gauge pressure (GripperPlant's P1 and P2 do by default, sensor.gauge = true); until then \
+         y and F_e are wrong. Logged once per instance.",
         IMPLAUSIBLE_ABSOLUTE_PA / 1e3
     ));
 }

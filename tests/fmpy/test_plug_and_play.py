@@ -76,7 +76,7 @@ def test_defaults_connected_by_name_log_one_warning_naming_the_value_and_the_par
     assert name in ("P1", "P2"), text
     assert abs(float(value)) < THRESHOLD_KPA * 1e3, text
     assert f"below {THRESHOLD_KPA} kPa" in text and "gauge_inputs = true" in text, text
-    assert "sensor.gauge" in text, text
+    assert "sensor.gauge" in text and "  " not in text, text
 
 
 def test_either_consistent_setting_is_silent_and_gives_the_same_estimate():
