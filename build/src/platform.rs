@@ -182,33 +182,13 @@ mod tests {
     #[test]
     fn folders_follow_fmi_2_0_4() {
         for (triple, folder, tuple, file) in [
-            (
-                "x86_64-unknown-linux-gnu",
-                "linux64",
-                "x86_64-linux",
-                "libm.so",
-            ),
+            ("x86_64-unknown-linux-gnu", "linux64", "x86_64-linux", "libm.so"),
             ("x86_64-pc-windows-gnu", "win64", "x86_64-windows", "m.dll"),
             ("x86_64-pc-windows-msvc", "win64", "x86_64-windows", "m.dll"),
             ("i686-pc-windows-gnu", "win32", "x86-windows", "m.dll"),
-            (
-                "aarch64-unknown-linux-gnu",
-                "aarch64-linux",
-                "aarch64-linux",
-                "libm.so",
-            ),
-            (
-                "x86_64-apple-darwin",
-                "darwin64",
-                "x86_64-darwin",
-                "libm.dylib",
-            ),
-            (
-                "aarch64-apple-darwin",
-                "aarch64-darwin",
-                "aarch64-darwin",
-                "libm.dylib",
-            ),
+            ("aarch64-unknown-linux-gnu", "aarch64-linux", "aarch64-linux", "libm.so"),
+            ("x86_64-apple-darwin", "darwin64", "x86_64-darwin", "libm.dylib"),
+            ("aarch64-apple-darwin", "aarch64-darwin", "aarch64-darwin", "libm.dylib"),
         ] {
             let p = Platform::from_triple(triple).unwrap();
             assert_eq!(
