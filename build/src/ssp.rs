@@ -552,6 +552,89 @@ mod tests {
         }
     }
 
+    /// A model description as the describe binaries print it, for `d`.
+    fn xml(d: &Description) -> String {
+        let mut s = format!(
+            "<?xml version=\"1.0\"?>\n<fmiModelDescription fmiVersion=\"2.0\" modelName=\"{}\">\n\
+             <DefaultExperiment startTime=\"0\" stopTime=\"10\" stepSize=\"0.001\"/>\n<ModelVariables>\n",
+            d.model_name
+        );
+        for v in &d.variables {
+            let start = v
+                .start
+                .as_ref()
+                .map(|x| format!(" start=\"{x}\""))
+                .unwrap_or_default();
+            s += &format!(
+                "<ScalarVariable name=\"{}\" causality=\"{}\"><{}{start}/></ScalarVariable>\n",
+                v.name, v.causality, v.kind
+            );
+        }
+        s + "</ModelVariables>\n</fmiModelDescription>\n"
+    }
+
+    #[test]
+    fn model_descriptions_are_read_back_as_written() {
+        for d in [plant(), est()] {
+            let back = parse_model_description(&xml(&d)).unwrap();
+            assert_eq!(back.variables, d.variables);
+            assert_eq!(back.model_name, d.model_name);
+            assert_eq!(back.step_size.as_deref(), Some("0.001"));
+        }
+        assert!(parse_model_description("<fmiModelDescription/>").is_err());
+    }
+
+    #[test]
+    fn the_archive_holds_the_ssd_and_the_fmus_unchanged() {
+        use zip::write::SimpleFileOptions;
+        let dir = std::env::temp_dir().join(format!("fmu-build-ssp-test-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let mut originals = Vec::new();
+        for ((_, file), d) in [(PLANT, plant()), (ESTIMATOR, est())] {
+            let mut buf = std::io::Cursor::new(Vec::new());
+            let mut z = zip::ZipWriter::new(&mut buf);
+            z.start_file("modelDescription.xml", SimpleFileOptions::default())
+                .unwrap();
+            z.write_all(xml(&d).as_bytes()).unwrap();
+            z.finish().unwrap();
+            std::fs::write(dir.join(file), buf.get_ref()).unwrap();
+            originals.push((file, buf.into_inner()));
+        }
+        let path = write_grasp_cell(&dir).unwrap();
+        assert_eq!(path, dir.join(FILE_NAME));
+        let mut z = zip::ZipArchive::new(std::fs::File::open(&path).unwrap()).unwrap();
+        let names: Vec<String> = (0..z.len())
+            .map(|i| z.by_index(i).unwrap().name().unwrap().to_string())
+            .collect();
+        assert_eq!(
+            names,
+            [
+                "SystemStructure.ssd",
+                "resources/GripperPlant.fmu",
+                "resources/Mechanoreception.fmu"
+            ]
+        );
+        for (file, bytes) in originals {
+            let mut inner = Vec::new();
+            z.by_name(&format!("resources/{file}"))
+                .unwrap()
+                .read_to_end(&mut inner)
+                .unwrap();
+            assert_eq!(inner, bytes, "{file}");
+        }
+        let mut ssd = String::new();
+        z.by_name("SystemStructure.ssd")
+            .unwrap()
+            .read_to_string(&mut ssd)
+            .unwrap();
+        assert_eq!(ssd, system_structure(&plant(), &est()).unwrap());
+        // A missing FMU is named.
+        std::fs::remove_file(dir.join(PLANT.1)).unwrap();
+        let err = write_grasp_cell(&dir).unwrap_err();
+        assert!(err.contains("GripperPlant.fmu"), "{err}");
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+
     #[test]
     fn sensors_are_connected_by_name_and_commands_are_shared() {
         let cell = derive(&plant(), &est()).unwrap();
