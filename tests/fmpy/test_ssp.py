@@ -344,3 +344,25 @@ def test_fmpy_ssp_runs_the_cell_with_the_bindings_passed_by_hand(capfd):
     assert np.abs(res["plant.true_y"]).max() < 0.5e-3
     assert np.abs(res["estimator.y"][10:] - res["plant.true_y"][10:]).max() < 0.5e-3
     assert not res["estimator.contact"].any()
+
+
+def test_fmpy_ssp_fails_on_an_open_input_connector_which_is_why_the_cell_declares_none(tmp_path):
+    # The cell as it would be with the plant's valve input declared but left
+    # open: fmpy cannot trace the connector to a connection.
+    root = ssd_root()
+    connectors = component(root, "plant").find("ssd:Connectors", NS)
+    extra = etree.SubElement(connectors, f"{{{NS['ssd']}}}Connector", name="valve_inflate", kind="input")
+    etree.SubElement(extra, f"{{{NS['ssc']}}}Boolean")
+    # First of the component's connectors: after another input, fmpy 0.3.32
+    # would reuse that input's source instead of failing (a stale loop
+    # variable), which is worse.
+    connectors.insert(0, extra)
+    variant = tmp_path / "Open.ssp"
+    with zipfile.ZipFile(ssp_path()) as src, zipfile.ZipFile(variant, "w") as dst:
+        for name in src.namelist():
+            data = etree.tostring(root) if name == "SystemStructure.ssd" else src.read(name)
+            dst.writestr(name, data)
+    from fmpy.ssp.simulation import simulate_ssp
+    with pytest.raises(UnboundLocalError, match="cannot access local variable 'start_p' where it is not "
+                                                "associated with a value"):
+        simulate_ssp(str(variant), stop_time=0.01, step_size=1e-3)
