@@ -2,6 +2,8 @@
 //! ship for and writes `target/fmu/<modelIdentifier>.fmu` (FMI 2.0) and its
 //! FMI 3.0 sibling `<modelIdentifier>-fmi3.fmu`, each holding one binary per
 //! platform; today Mechanoreception and GripperPlant.
+//! The gripper cell is packaged beside them as an SSP system,
+//! `target/fmu/GraspCell.ssp` (see `ssp.rs`).
 //!
 //! Which crates are FMUs, and the model descriptions, documentation and
 //! resources, come from the crates themselves ([`discover`]): a
@@ -20,6 +22,7 @@ use std::process::{Command, ExitCode};
 
 mod discover;
 mod platform;
+mod ssp;
 
 use platform::Platform;
 
@@ -312,6 +315,12 @@ fn run(cli: Cli) -> Result<(), String> {
             let folders: Vec<&str> = platforms.iter().map(|p| standard.folder(p)).collect();
             println!("wrote {} ({})", path.display(), folders.join(", "));
         }
+    }
+    // The gripper cell as an SSP system, from the FMI 2.0 packages just
+    // written; only when both of its FMUs were (`--package` may pick others).
+    let built = |id: &str| packages.iter().any(|(_, p)| p.model_identifier == id);
+    if ssp::COMPONENTS.iter().all(|id| built(id)) {
+        println!("wrote {}", ssp::write_grasp_cell(&out)?.display());
     }
     Ok(())
 }
