@@ -197,7 +197,7 @@ macro_rules! constructors {
 
 /// One row of the variable table.
 pub struct Variable<M> {
-    /// Dotted, structured name (`variableNamingConvention="structured"`), e.g. `bellows.d`.
+    /// Dotted, structured name (`variableNamingConvention="structured"`), e.g. `valve.area`.
     pub name: &'static str,
     /// Value reference; unique across all types in this layer.
     pub vr: u32,
@@ -457,7 +457,10 @@ pub struct Unit {
     pub display: &'static [DisplayUnit],
 }
 
-/// SI units used by the gripper FMUs, with the display units people read.
+/// A vocabulary of common SI units with the display units people read, for
+/// any model to pick from. The layer declares none of them by itself: a
+/// model's `ModelInfo::units` lists the ones its XML defines, and
+/// [`validate`] checks that every variable's unit is among them.
 pub mod units {
     use super::{BaseUnit, DisplayUnit, Unit};
 

@@ -317,9 +317,14 @@ impl Model for Mechanoreception {
         }
         self.input.dt = clock.dt;
         if !self.params.gauge_inputs && !self.warned_gauge {
+            // A gauge reading lies between -p_atm (vacuum) and a few hundred
+            // kPa; only one below 20 kPa gives it away. NaN, infinities and
+            // readings below -p_atm are bad samples (sensor_fault), not a
+            // wrong setting, and get no hint.
+            let p_atm = self.params.p_atm;
             let low = [("P1", self.input.p1), ("P2", self.input.p2)]
                 .into_iter()
-                .find(|(_, p)| *p < IMPLAUSIBLE_ABSOLUTE_PA);
+                .find(|(_, p)| p.is_finite() && *p >= -p_atm && *p < IMPLAUSIBLE_ABSOLUTE_PA);
             if let Some((name, p)) = low {
                 self.warned_gauge = true;
                 warn_gauge_as_absolute(log, name, p);

@@ -170,6 +170,8 @@ pub struct Stats {
     pub steps: u64,
     /// Steps the model discarded (only with `Fuzzer::may_discard`).
     pub discards: u64,
+    /// Successful calls that returned fmi2Warning (with a warning logged).
+    pub warnings: u64,
     pub instances: u64,
 }
 
@@ -181,6 +183,7 @@ impl std::ops::AddAssign for Stats {
         self.either += o.either;
         self.steps += o.steps;
         self.discards += o.discards;
+        self.warnings += o.warnings;
         self.instances += o.instances;
     }
 }
@@ -450,6 +453,15 @@ impl<'f, M: Model> Harness<'f, M> {
         }
         let ok = match (got, want) {
             (fmi2OK, Expect::Ok | Expect::Either) => true,
+            // fmi2Warning is a success (FMI 2.0.4 §2.1.3: the computation
+            // goes on) and must say why: a model may warn about odd input
+            // values (Mechanoreception: a gauge-looking "absolute" pressure).
+            (fmi2Warning, Expect::Ok | Expect::Either)
+                if msgs.iter().any(|m| m.status == fmi2Warning as i32) =>
+            {
+                self.stats.warnings += 1;
+                true
+            }
             (fmi2Error, Expect::Err | Expect::Either) => false,
             _ => self.fail(format!(
                 "{fname} returned {got:?}, expected {want:?}; log: {msgs:?}"
