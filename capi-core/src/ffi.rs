@@ -229,6 +229,8 @@ pub struct mech_detect_params {
     pub min_travel: f64,
     /// RLS forgetting factor in (0, 1].
     pub forgetting: f64,
+    /// Depth a fall must reach before it is a contact loss, fraction of F_e before it.
+    pub loss_depth: f64,
 }
 
 /// Passive-mode constants (`passive.*`).

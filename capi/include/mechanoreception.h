@@ -334,6 +334,10 @@ typedef struct mech_detect_params {
    * RLS forgetting factor in (0, 1].
    */
   double forgetting;
+  /**
+   * Depth a fall must reach before it is a contact loss, fraction of F_e before it.
+   */
+  double loss_depth;
 } mech_detect_params;
 
 /**

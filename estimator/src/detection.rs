@@ -63,6 +63,20 @@ pub struct DetectParams<T> {
     pub min_travel: T,
     /// RLS forgetting factor λ ∈ (0, 1]; 1 = plain least squares. Default 1.
     pub forgetting: T,
+    /// Depth a fall must reach before it is a loss, as a fraction of F_e
+    /// before the fall began. Default 0.2.
+    ///
+    /// Why: the rate alone (μ_cld) also fires on the dips a held grasp shows
+    /// when the inflation valve closes or the fingers ring: on the plant a
+    /// 4 N force-controlled grasp dipped from 4.1 to 3.4 N (17 %) at
+    /// −70 N/s, and the latched loss then blocked every later onset. A lost
+    /// object takes all of the force: through the observer's first-order lag
+    /// the estimate falls as F0 e^(−t/τ) towards 0, so 20 % is reached
+    /// τ ln(1/0.8) after the loss, 2.2 ms with the 10 ms observer and 4.5 ms
+    /// with a 20 ms one, about when the filtered rate crosses μ_cld anyway.
+    /// 0.2 sits above the measured 17 % dip and below the 22 % a 20 ms
+    /// decay reaches in the 5 samples `detection`'s tests allow.
+    pub loss_depth: T,
 }
 
 /// What changed at a sample.
@@ -96,6 +110,9 @@ pub struct ContactDetector<T> {
     pub in_contact: T,
     /// False until the first sample.
     pub primed: bool,
+    /// F_e where the present fall began (the last sample with Ḟ_e ≥ 0), N:
+    /// the reference of [`DetectParams::loss_depth`].
+    pub f_before_drop: T,
 }
 
 /// |Ḟ_e| below which the filtered Ḟ_e is set to exactly 0, N/s: the smallest
@@ -175,8 +192,12 @@ impl<T: Real> ContactDetector<T> {
                 return ContactEvent::Lost;
             }
             self.in_contact += dt;
+            if self.f_dot >= T::zero() {
+                self.f_before_drop = f_e;
+            }
             let armed = lasted(self.in_contact, p.loss_arm, dt);
-            if armed && self.f_dot < p.mu_cld && !exhaust_open {
+            let deep = f_e < self.f_before_drop * (T::one() - p.loss_depth);
+            if armed && self.f_dot < p.mu_cld && deep && !exhaust_open {
                 self.contact = false;
                 self.contact_lost = true;
                 self.disarmed = true;
@@ -201,6 +222,7 @@ impl<T: Real> ContactDetector<T> {
                 self.timer += dt;
                 if lasted(self.timer, p.debounce, dt) {
                     self.in_contact = T::zero();
+                    self.f_before_drop = f_e;
                     self.contact = true;
                     self.contact_lost = false;
                     self.timer = T::zero();

@@ -239,6 +239,9 @@ macro_rules! for_each_param {
                 forgetting: Real = 1.0;
                     706, Tunable, "", "", [positive, at_most(1.0, "must not exceed 1")], "",
                     "Forgetting factor of the stiffness fit (1 = plain least squares)";
+                loss_depth: Real = 0.2;
+                    708, Tunable, "", "", [non_negative, below(1.0, "must be below 1 (a fraction of the force before the drop)")], "Fig. 18",
+                    "Contact loss also needs F_e to fall this fraction below its level before the drop (a lost object takes all of the force; valve and ringing dips take less)";
             }
             passive: PassiveParams = mech_passive_params {
                 leak_threshold: Real = 1e-3;

@@ -66,8 +66,11 @@ def test_a_plain_build_ships_the_products_without_the_example(tmp_path):
     p = subprocess.run([tool("fmu-build"), "--host-only", "--no-cargo", "--out", str(tmp_path)],
                        capture_output=True, text=True)
     assert p.returncode == 0, p.stderr
+    # The products: both models in both standards, and the gripper cell of
+    # the two as an SSP system; no toy.
     assert sorted(f.name for f in tmp_path.iterdir()) == [
-        "GripperPlant-fmi3.fmu", "GripperPlant.fmu", "Mechanoreception-fmi3.fmu", "Mechanoreception.fmu"]
+        "GraspCell.ssp", "GripperPlant-fmi3.fmu", "GripperPlant.fmu", "Mechanoreception-fmi3.fmu",
+        "Mechanoreception.fmu"]
 
 
 def test_a_calibration_for_a_model_without_one_is_refused_naming_the_file(tmp_path, toy_dir):
