@@ -319,7 +319,8 @@ fn run(cli: Cli) -> Result<(), String> {
     // The gripper cell as an SSP system, from the FMI 2.0 packages just
     // written; only when both of its FMUs were (`--package` may pick others).
     let built = |id: &str| packages.iter().any(|(_, p)| p.model_identifier == id);
-    if ssp::COMPONENTS.iter().all(|id| built(id)) {
+    let components = [ssp::PLANT.1, ssp::ESTIMATOR.1].map(|f| f.trim_end_matches(".fmu"));
+    if components.iter().all(|id| built(id)) {
         println!("wrote {}", ssp::write_grasp_cell(&out)?.display());
     }
     Ok(())

@@ -40,8 +40,6 @@ pub const FILE_NAME: &str = "GraspCell.ssp";
 /// The component names inside the system and the FMU each one runs.
 pub const PLANT: (&str, &str) = ("plant", "GripperPlant.fmu");
 pub const ESTIMATOR: (&str, &str) = ("estimator", "Mechanoreception.fmu");
-/// The model identifiers of the two components.
-pub const COMPONENTS: [&str; 2] = ["GripperPlant", "Mechanoreception"];
 
 /// SSP 1.0 namespaces (SSP 1.0 §1.5).
 const NS_SSD: &str = "http://ssp-standard.org/SSP1/SystemStructureDescription";

@@ -184,22 +184,17 @@ fn finish(
             ));
         }
     }
-    let mean_m = samples.iter().map(|s| s.1).sum::<f64>() / n as f64;
-    let mean_p = pred.iter().sum::<f64>() / n as f64;
-    let (mut sxy, mut sxx, mut syy) = (0.0, 0.0, 0.0);
-    for (s, x) in samples.iter().zip(pred) {
-        sxy += (s.1 - mean_m) * (x - mean_p);
-        sxx += (x - mean_p).powi(2);
-        syy += (s.1 - mean_m).powi(2);
-    }
-    let r = if sxx > 0.0 && syy > 0.0 { sxy / (sxx * syy).sqrt() } else { 0.0 };
+    // (prediction, measurement) pairs against the identity: R and rms of
+    // measured against predicted x, as every other fit reports them.
+    let pairs: Vec<(f64, f64)> = pred.iter().zip(samples).map(|(&p, s)| (p, s.1)).collect();
+    let quality = estimator::calibration::quality(&pairs, |_| true, |p| p);
     Ok(KinematicsFit {
         R: p[0],
         R_se: (sigma2 * cov[(0, 0)]).sqrt(),
         y_C: p[1],
         y_C_se: (sigma2 * cov[(1, 1)]).sqrt(),
         offset: p[2],
-        quality: FitQuality { r, rms: (sse / n as f64).sqrt(), n },
+        quality,
     })
 }
 

@@ -227,7 +227,9 @@ fn check_window<T: Real>(y_max: T) -> Result<(), CalibError> {
 
 /// Quality of predictions `model(x)` against observations over the samples
 /// selected by `keep`, by three passes (means, centred sums, residuals).
-fn quality<T: Real>(
+/// Public for fits made elsewhere (the CLI's fingertip fit), so that every
+/// fit reports R and the rms residual the same way.
+pub fn quality<T: Real>(
     samples: &[(T, T)],
     keep: impl Fn(&(T, T)) -> bool,
     model: impl Fn(T) -> T,
