@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="Mechanoreception" guid="{0779adfa-e593-5716-9ad7-dd65f5331886}" description="Pressure-only proprioception and contact sensing for an antagonistic-bellows soft gripper" author="mechanoreception project" version="0.1.0" generationTool="mechanoreception-fmu 0.1.0 (Rust fmi2 layer)" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="Mechanoreception" guid="{5d5393a5-565a-5d6f-aa49-82483f713cac}" description="Pressure-only proprioception and contact sensing for an antagonistic-bellows soft gripper" author="mechanoreception project" version="0.1.0" generationTool="mechanoreception-fmu 0.1.0 (Rust fmi2 layer)" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="Mechanoreception" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="Pa">
@@ -298,11 +298,11 @@
     <ScalarVariable name="detect.tau_fdot" valueReference="704" description="Time constant of the dF_e/dt low-pass (0 = raw difference)" causality="parameter" variability="tunable">
       <Real unit="s" displayUnit="ms" min="0" start="0.01"/>
     </ScalarVariable>
-    <ScalarVariable name="detect.min_travel" valueReference="705" description="Compression after onset before the stiffness is reported valid" causality="parameter" variability="tunable">
-      <Real unit="m" displayUnit="mm" min="0" start="0.0005"/>
-    </ScalarVariable>
     <ScalarVariable name="detect.loss_arm" valueReference="707" description="Time after the contact onset before a contact loss can be declared (the bounce of an impact is not a loss)" causality="parameter" variability="tunable">
       <Real unit="s" displayUnit="ms" min="0" start="0.05"/>
+    </ScalarVariable>
+    <ScalarVariable name="detect.min_travel" valueReference="705" description="Compression after onset before the stiffness is reported valid" causality="parameter" variability="tunable">
+      <Real unit="m" displayUnit="mm" min="0" start="0.0005"/>
     </ScalarVariable>
     <ScalarVariable name="detect.forgetting" valueReference="706" description="Forgetting factor of the stiffness fit (1 = plain least squares)" causality="parameter" variability="tunable">
       <Real min="0" max="1" start="1"/>
@@ -325,18 +325,6 @@
     <ScalarVariable name="passive.settle_time" valueReference="804" description="After sealing, the passive reference keeps following the samples this long" causality="parameter" variability="tunable">
       <Real unit="s" displayUnit="ms" min="0" start="5"/>
     </ScalarVariable>
-    <ScalarVariable name="faults.stuck_readings" valueReference="900" description="A reading equal to this many readings before it is a stuck sensor or a dropout (0 = off; needs a sensor whose noise exceeds its resolution)" causality="parameter" variability="tunable">
-      <Real min="0" start="0"/>
-    </ScalarVariable>
-    <ScalarVariable name="faults.max_rate_p1" valueReference="901" description="Fastest physical change of P1; a larger jump (plus 10 passive.noise_p1) is a spike (0 = off)" causality="parameter" variability="tunable">
-      <Real unit="Pa/s" displayUnit="kPa/s" min="0" start="0"/>
-    </ScalarVariable>
-    <ScalarVariable name="faults.max_rate_p2" valueReference="902" description="Fastest physical change of P2; a larger jump (plus 10 passive.noise_p2) is a spike (0 = off)" causality="parameter" variability="tunable">
-      <Real unit="Pa/s" displayUnit="kPa/s" min="0" start="0"/>
-    </ScalarVariable>
-    <ScalarVariable name="faults.step_time" valueReference="903" description="A jumped level persisting this long is an offset step and is compensated (0 = never)" causality="parameter" variability="tunable">
-      <Real unit="s" displayUnit="ms" min="0" start="0"/>
-    </ScalarVariable>
     <ScalarVariable name="stop.y_min" valueReference="1000" description="Lower stroke limit of the slider (fingers open)" causality="parameter" variability="tunable">
       <Real unit="m" displayUnit="mm" start="-0.015"/>
     </ScalarVariable>
@@ -348,6 +336,18 @@
     </ScalarVariable>
     <ScalarVariable name="stop.hold" valueReference="1003" description="How long the stop state outlasts the band (the ringing after an impact)" causality="parameter" variability="tunable">
       <Real unit="s" displayUnit="ms" min="0" start="0.05"/>
+    </ScalarVariable>
+    <ScalarVariable name="faults.stuck_readings" valueReference="900" description="A reading equal to this many readings before it is a stuck sensor or a dropout (0 = off; needs a sensor whose noise exceeds its resolution)" causality="parameter" variability="tunable">
+      <Real min="0" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="faults.max_rate_p1" valueReference="901" description="Fastest physical change of P1; a larger jump (plus 10 passive.noise_p1) is a spike (0 = off)" causality="parameter" variability="tunable">
+      <Real unit="Pa/s" displayUnit="kPa/s" min="0" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="faults.max_rate_p2" valueReference="902" description="Fastest physical change of P2; a larger jump (plus 10 passive.noise_p2) is a spike (0 = off)" causality="parameter" variability="tunable">
+      <Real unit="Pa/s" displayUnit="kPa/s" min="0" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="faults.step_time" valueReference="903" description="A jumped level persisting this long is an offset step and is compensated (0 = never)" causality="parameter" variability="tunable">
+      <Real unit="s" displayUnit="ms" min="0" start="0"/>
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>

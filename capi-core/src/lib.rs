@@ -10,4 +10,5 @@
 #![cfg_attr(not(feature = "std"), no_std)]
 
 mod ffi;
+mod params_c;
 pub use ffi::*;

@@ -75,7 +75,7 @@ typedef enum mech_status {
 } mech_status;
 
 /**
- * Bellows geometry and material, paper Table 1 (`bellows.*`), SI.
+ * `bellows.*`: Geometry and material of one bellows (paper Table 1), SI units.
  */
 typedef struct mech_bellows_params {
   /**
@@ -99,21 +99,21 @@ typedef struct mech_bellows_params {
    */
   double h0;
   /**
-   * Young's modulus E, Pa.
+   * Young's modulus E of the wall, Pa.
    */
   double E;
   /**
-   * Poisson's ratio mu.
+   * Poisson's ratio of the wall.
    */
   double mu;
 } mech_bellows_params;
 
 /**
- * Calibration constants (`calib.*`), SI.
+ * `calib.*`: Calibration constants, SI units (the `[calib]` table of `calibration.toml`).
  */
 typedef struct mech_calib_params {
   /**
-   * Effective length of the passive chamber S, m (Eq. 22; in m, ERRATA 5).
+   * Effective length of the passive chamber S2 = N h0 + S_inactive (Eq. 22, ERRATA 5), m.
    */
   double S;
   /**
@@ -121,60 +121,59 @@ typedef struct mech_calib_params {
    */
   double P0;
   /**
-   * Take P0 from the first valid P2 sample.
+   * Take P0,2 from the first valid P2 sample (gripper at rest at start-up).
    */
   bool tare_at_init;
   /**
-   * Thermal time constant of the sealed chamber, s; 0 = isothermal Eq. 22 (ERRATA 6).
+   * Thermal time constant of the sealed chamber; 0 = isothermal Eq. 22 (ERRATA 6), s.
    */
   double tau_th;
   /**
-   * Effective length of the active chamber S1, m (passive mode).
+   * Effective length of the active chamber S1 (passive-mode second measurement), m.
    */
   double S1;
   /**
-   * MECH_SPRING_LINEAR, MECH_SPRING_ANALYTIC or MECH_SPRING_ODD_POLYNOMIAL.
+   * Restoring-force law: 0 linear k_a y (Eq. 24), 1 analytic F_a(y) (Eq. 16), 2 odd polynomial k1 y + k3 y^3 + k5 y^5.
    */
   int32_t spring_model;
   /**
-   * Linear antagonistic stiffness k_a, N/m (paper: 2316.7 N/m).
+   * Linear antagonistic stiffness k_a (paper: 2.3167 N/mm), N/m.
    */
   double k_a;
   /**
-   * Odd polynomial coefficient of y, N/m.
+   * Odd polynomial: linear coefficient k1, N/m.
    */
   double k1;
   /**
-   * Odd polynomial coefficient of y^3, N/m^3.
+   * Odd polynomial: cubic coefficient k3, N/m3.
    */
   double k3;
   /**
-   * Odd polynomial coefficient of y^5, N/m^5.
+   * Odd polynomial: quintic coefficient k5, N/m5.
    */
   double k5;
   /**
-   * Zero offset of the P1 sensor, Pa, subtracted from every P1 sample.
+   * Zero offset of the P1 sensor (its reading above the true pressure), subtracted from every P1 sample; mechano calibrate --force measures it with the active chamber vented, Pa.
    */
   double P1_offset;
 } mech_calib_params;
 
 /**
- * Actuator constants (`actuator.*`).
+ * `actuator.*`: Actuator constants, SI units (the `[actuator]` table of `calibration.toml`).
  */
 typedef struct mech_actuator_params {
   /**
-   * Effective piston area A_eff at y = 0, m^2: F_a = A_eff(y) (P1 - P2) (Eq. 25).
+   * Effective piston area at y = 0: F_a = A_eff(y) (P1 - P2) (paper: pi d^2/4), m2.
    */
   double A_eff;
   /**
-   * Change of the effective area with extension, m^2/m:
-   * A_eff(y) = A_eff + dA_eff_dy y (0: the paper's constant area).
+   * Change of the piston area with extension: A_eff(y) = A_eff + dA_eff_dy y (0: the paper's constant area), m2/m.
    */
   double dA_eff_dy;
 } mech_actuator_params;
 
 /**
- * One side of the 6-bar linkage, paper Table 2 (`linkage.*`), SI.
+ * `linkage.*`: Geometry and mass properties of one side of the linkage (paper Table 2), SI units.
  */
 typedef struct mech_linkage_params {
   /**
@@ -186,11 +185,11 @@ typedef struct mech_linkage_params {
    */
   double R;
   /**
-   * |CD|, crank pivot to finger joint, m.
+   * |CD| = |EF|, crank pivot to finger joint, m.
    */
   double l;
   /**
-   * y coordinate of the fixed pivot C, m.
+   * y of the fixed crank pivot C (x_C = 0, ERRATA 7), m.
    */
   double y_C;
   /**
@@ -202,11 +201,11 @@ typedef struct mech_linkage_params {
    */
   double beta_0;
   /**
-   * Fingertip x offset from joint D, m.
+   * Fingertip offset along x from joint D: x_f = l sin(theta - theta_0) + x_tip, m.
    */
   double x_tip;
   /**
-   * y coordinate of the fixed pivot E, m.
+   * y of the fixed pivot E, m.
    */
   double y_E;
   /**
@@ -222,15 +221,15 @@ typedef struct mech_linkage_params {
    */
   double r_c4;
   /**
-   * Offset of link 5's centre of mass from D along x, m.
+   * Offset of link 5's centre of mass from D along x (A5), m.
    */
   double s;
   /**
-   * Offset of link 5's centre of mass from D along y, m.
+   * Offset of link 5's centre of mass from D along y (A5), m.
    */
   double h;
   /**
-   * Mass of the slider (link 1), kg.
+   * Mass of the slider (link 1, shared by both sides), kg.
    */
   double m1;
   /**
@@ -250,56 +249,55 @@ typedef struct mech_linkage_params {
    */
   double m5;
   /**
-   * Moment of inertia of link 2, kg m^2.
+   * Moment of inertia of link 2 about its centre of mass, kg.m2.
    */
   double I2;
   /**
-   * Moment of inertia of link 3, kg m^2.
+   * Moment of inertia of link 3 about its centre of mass, kg.m2.
    */
   double I3;
   /**
-   * Moment of inertia of link 4, kg m^2.
+   * Moment of inertia of link 4 about its centre of mass, kg.m2.
    */
   double I4;
 } mech_linkage_params;
 
 /**
- * Observer constants (`observer.*`).
+ * `observer.*`: Observer constants, SI units.
  */
 typedef struct mech_observer_params {
   /**
-   * Momentum-observer gain K_O, 1/s (Eq. 30-32).
+   * Momentum-observer gain K_O (Eq. 30-32), 1/s.
    */
   double K_O;
   /**
-   * Nominal sample period, s (each step uses its own mech_input.dt).
+   * Internal sample period; each fmi2DoStep runs whole periods, s.
    */
   double dt;
   /**
-   * Bandwidth of the velocity filter omega_v, rad/s.
+   * Bandwidth of the velocity filter, rad/s.
    */
   double omega_v;
   /**
-   * Highest velocity-filter bandwidth during a force transient, rad/s (at most omega_v: fixed).
+   * Highest bandwidth of the velocity filter during a force transient; at most omega_v keeps it fixed, rad/s.
    */
   double omega_max;
   /**
-   * Highest observer gain during a force transient, 1/s (at most K_O: fixed gain).
+   * Highest observer gain during a force transient; at most K_O keeps the gain fixed at K_O, 1/s.
    */
   double K_max;
   /**
-   * Transient threshold: the mean innovation must exceed this many of its
-   * standard deviations before the gain rises.
+   * Transient threshold: the mean innovation must exceed this many of its standard deviations before the observer gain rises.
    */
   double n_sigma;
   /**
-   * Model part of the F_e uncertainty F_e_sigma, N.
+   * Model part of F_e_sigma (friction, spring-law misfit), N, N.
    */
   double sigma_model;
 } mech_observer_params;
 
 /**
- * Detection thresholds (`detect.*`).
+ * `detect.*`: Detection thresholds, SI units.
  */
 typedef struct mech_detect_params {
   /**
@@ -307,45 +305,45 @@ typedef struct mech_detect_params {
    */
   double mu_cd;
   /**
-   * Release hysteresis, N.
+   * Release hysteresis: contact ends below mu_cd - hysteresis, N.
    */
   double hysteresis;
   /**
-   * Debounce time, s.
+   * Time a threshold crossing must persist, s.
    */
   double debounce;
   /**
-   * Contact-loss threshold mu_cld on dF_e/dt, N/s (negative).
+   * Contact-loss threshold mu_cld on the filtered dF_e/dt (negative), N/s.
    */
   double mu_cld;
   /**
-   * Time constant of the dF_e/dt low-pass, s.
+   * Time constant of the dF_e/dt low-pass (0 = raw difference), s.
    */
   double tau_fdot;
   /**
-   * Time after the onset before a contact loss can be declared, s.
+   * Time after the contact onset before a contact loss can be declared (the bounce of an impact is not a loss), s.
    */
   double loss_arm;
   /**
-   * Compression before the stiffness is valid, m.
+   * Compression after onset before the stiffness is reported valid, m.
    */
   double min_travel;
   /**
-   * RLS forgetting factor in (0, 1].
+   * Forgetting factor of the stiffness fit (1 = plain least squares).
    */
   double forgetting;
   /**
-   * Depth a fall must reach before it is a contact loss, fraction of F_e before it.
+   * Contact loss also needs F_e to fall this fraction below its level before the drop (a lost object takes all of the force; valve and ringing dips take less).
    */
   double loss_depth;
 } mech_detect_params;
 
 /**
- * Passive-mode constants (`passive.*`).
+ * `passive.*`: Passive-mode constants, SI units.
  */
 typedef struct mech_passive_params {
   /**
-   * Disagreement |y1 - y2| that counts towards a leak, m.
+   * Displacement disagreement |y1 - y2| that counts towards a leak, m.
    */
   double leak_threshold;
   /**
@@ -361,54 +359,51 @@ typedef struct mech_passive_params {
    */
   double noise_p2;
   /**
-   * Re-tare window after sealing, s.
+   * After sealing, the passive reference keeps following the samples this long, s.
    */
   double settle_time;
 } mech_passive_params;
 
 /**
- * Stroke limits of the slider (`stop.*`): at a stop the stop's force is left out of F_e and no contact
- * is declared.
+ * `stop.*`: Stroke limits of the slider: at a stop the stop's force is left out of F_e and no contact is declared.
  */
 typedef struct mech_stop_params {
   /**
-   * Lower stroke limit (fingers open), m.
+   * Lower stroke limit of the slider (fingers open), m.
    */
   double y_min;
   /**
-   * Upper stroke limit (fingers closed), m.
+   * Upper stroke limit of the slider (fingers closed), m.
    */
   double y_max;
   /**
-   * Distance from a limit within which the slider counts as at the stop, m.
+   * Distance from a stroke limit within which the slider counts as at the stop, m.
    */
   double band;
   /**
-   * How long the stop state outlasts the band (ringing), s.
+   * How long the stop state outlasts the band (the ringing after an impact), s.
    */
   double hold;
 } mech_stop_params;
 
 /**
- * Sensor supervision over time (`faults.*`); 0 switches a check off, and
- * mech_params_default() leaves all of them off.
+ * `faults.*`: Sensor supervision over time: 0 switches a check off, and every check is off by default.
  */
 typedef struct mech_fault_params {
   /**
-   * A reading equal to this many readings before it is a stuck sensor or a
-   * dropout (a count, held in a double like every parameter).
+   * A reading equal to this many readings before it is a stuck sensor or a dropout (0 = off; needs a sensor whose noise exceeds its resolution).
    */
   double stuck_readings;
   /**
-   * Fastest change of the P1 reading the physics allows, Pa/s (faster: a spike).
+   * Fastest physical change of P1; a larger jump (plus 10 passive.noise_p1) is a spike (0 = off), Pa/s.
    */
   double max_rate_p1;
   /**
-   * Fastest change of the P2 reading the physics allows, Pa/s.
+   * Fastest physical change of P2; a larger jump (plus 10 passive.noise_p2) is a spike (0 = off), Pa/s.
    */
   double max_rate_p2;
   /**
-   * A jumped level that persists this long is an offset step and is compensated, s.
+   * A jumped level persisting this long is an offset step and is compensated (0 = never), s.
    */
   double step_time;
 } mech_fault_params;
@@ -420,55 +415,55 @@ typedef struct mech_fault_params {
  */
 typedef struct mech_params {
   /**
-   * Atmospheric pressure, Pa (added to gauge readings, ERRATA 5).
+   * Atmospheric pressure, added to gauge inputs (ERRATA 5), Pa.
    */
   double p_atm;
   /**
-   * Inputs are gauge pressures (true) or absolute (false).
+   * P1 and P2 are gauge pressures (true) or absolute (false).
    */
   bool gauge_inputs;
   /**
-   * Lowest plausible absolute pressure, Pa.
+   * Lowest plausible absolute sensor pressure; below is a sensor fault, Pa.
    */
   double p_min;
   /**
-   * Highest plausible absolute pressure, Pa.
+   * Highest plausible absolute sensor pressure; above is a sensor fault, Pa.
    */
   double p_max;
   /**
-   * Bellows (`bellows.*`).
+   * `bellows.*`: Geometry and material of one bellows (paper Table 1), SI units.
    */
   struct mech_bellows_params bellows;
   /**
-   * Calibration (`calib.*`).
+   * `calib.*`: Calibration constants, SI units (the `[calib]` table of `calibration.toml`).
    */
   struct mech_calib_params calib;
   /**
-   * Actuator (`actuator.*`).
+   * `actuator.*`: Actuator constants, SI units (the `[actuator]` table of `calibration.toml`).
    */
   struct mech_actuator_params actuator;
   /**
-   * Linkage (`linkage.*`).
+   * `linkage.*`: Geometry and mass properties of one side of the linkage (paper Table 2), SI units.
    */
   struct mech_linkage_params linkage;
   /**
-   * Observer (`observer.*`).
+   * `observer.*`: Observer constants, SI units.
    */
   struct mech_observer_params observer;
   /**
-   * Detection (`detect.*`).
+   * `detect.*`: Detection thresholds, SI units.
    */
   struct mech_detect_params detect;
   /**
-   * Passive mode (`passive.*`).
+   * `passive.*`: Passive-mode constants, SI units.
    */
   struct mech_passive_params passive;
   /**
-   * End stops (`stop.*`).
+   * `stop.*`: Stroke limits of the slider: at a stop the stop's force is left out of F_e and no contact is declared.
    */
   struct mech_stop_params stop;
   /**
-   * Sensor supervision (`faults.*`).
+   * `faults.*`: Sensor supervision over time: 0 switches a check off, and every check is off by default.
    */
   struct mech_fault_params faults;
 } mech_params;

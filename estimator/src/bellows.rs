@@ -20,7 +20,10 @@
 //! Outside the workable range (ERRATA 1) the geometry has no real solution and
 //! these functions return NaN; the caller validates the stroke.
 use crate::{c, Real};
-use serde::{Deserialize, Serialize};
+/// This stage's parameters: declared by their rows in [`crate::schema`], generated in
+/// [`crate::params`].
+pub use crate::params::Bellows;
+
 
 /// Positive nodes and weights of the 10-point Gauss–Legendre rule on [−1, 1]
 /// (computed with 50-digit Newton iterations on P₁₀). Exact for polynomials of
@@ -58,29 +61,6 @@ fn remainder<T: Real>(x: T) -> T {
         s * s * s * (s - three_q) / (T::one() + x * s)
     });
     -c::<T>(3.0) * g4 / g_bracket(x)
-}
-
-/// Geometry and material of one bellows (paper Table 1), SI units.
-///
-/// Defaults ([`crate::schema`]): the paper's LDPE bellows: d = 25 mm, t = 0.5 mm, N = 5, D0 = 32 mm,
-/// h0 = 6 mm, E = 172 MPa, mu = 0.439.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
-#[allow(non_snake_case)]
-pub struct Bellows<T> {
-    /// Inner (clamped) diameter d, m.
-    pub d: T,
-    /// Wall thickness t, m.
-    pub t: T,
-    /// Number of convolutions N.
-    pub N: T,
-    /// Initial outer diameter D0, m.
-    pub D0: T,
-    /// Initial length of one convolution h0, m.
-    pub h0: T,
-    /// Young's modulus E, Pa.
-    pub E: T,
-    /// Poisson's ratio mu.
-    pub mu: T,
 }
 
 impl<T: Real> Bellows<T> {

@@ -24,60 +24,10 @@
 //!   estimator reports it every sample and stores nothing.
 use crate::{c, Real};
 use serde::{Deserialize, Serialize};
+/// This stage's parameters: declared by their rows in [`crate::schema`], generated in
+/// [`crate::params`].
+pub use crate::params::DetectParams;
 
-/// Detection thresholds (`detect.*`). The paper gives no values (ERRATA,
-/// "Missing from the paper"); the defaults are chosen for the simulated gripper
-/// and documented field by field.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
-pub struct DetectParams<T> {
-    /// Contact threshold μ_cd, N. Default 1 N: the paper's observer error had a
-    /// 0.19 N mean, so 1 N is clear of a biased estimate at rest yet well below
-    /// grasp forces of several newtons.
-    pub mu_cd: T,
-    /// Release hysteresis, N: contact ends below μ_cd − hysteresis. Default 0.3 N.
-    pub hysteresis: T,
-    /// Time a threshold crossing must persist, s. Default 2 ms (2 samples at
-    /// 1 kHz): the true force above μ_cd is then flagged within 0–6 ms on the
-    /// demo's recorded grasps (10 ms gave 8–27 ms, over the 15 ms target),
-    /// while the held-grasp noise (σ_F = 31 mN at 50 Pa) stays 30 σ below μ_cd,
-    /// and stop impacts are kept out by [`crate::stop`], not by the debounce.
-    pub debounce: T,
-    /// Contact-loss threshold μ_cld on the filtered Ḟ_e, N/s (negative).
-    /// Default −50 N/s: a 2.5 N grasp lost through the 10 ms observer gives
-    /// −110…−160 N/s (co-simulated against the plant: detected 7–9 ms after the
-    /// object leaves), while a held grasp with the plant's sensor noise stays
-    /// above −16 N/s. Grasps weaker than about 1 N drop slower than this.
-    pub mu_cld: T,
-    /// Time constant of the Ḟ_e low-pass, s (0 = raw difference). Default
-    /// 10 ms: at 5 ms the noise of a held grasp reached −29 N/s, too close to
-    /// μ_cld; 10 ms costs about 2 ms of detection latency.
-    pub tau_fdot: T,
-    /// Time after the onset before a contact loss can be declared, s. Default
-    /// 50 ms: a finger that hits an object at speed bounces off it and back
-    /// (the Fig. 13 spring: the force is 0 for 8 ms, 14 ms after the first
-    /// touch, and rings for some 60 ms), and that fast drop is not the object
-    /// leaving. A real loss this early still ends the contact as a release
-    /// once F_e stays below the release threshold.
-    pub loss_arm: T,
-    /// Compression after onset before the stiffness is reported valid, m. Default 0.5 mm.
-    pub min_travel: T,
-    /// RLS forgetting factor λ ∈ (0, 1]; 1 = plain least squares. Default 1.
-    pub forgetting: T,
-    /// Depth a fall must reach before it is a loss, as a fraction of F_e
-    /// before the fall began. Default 0.2.
-    ///
-    /// Why: the rate alone (μ_cld) also fires on the dips a held grasp shows
-    /// when the inflation valve closes or the fingers ring: on the plant a
-    /// 4 N force-controlled grasp dipped from 4.1 to 3.4 N (17 %) at
-    /// −70 N/s, and the latched loss then blocked every later onset. A lost
-    /// object takes all of the force: through the observer's first-order lag
-    /// the estimate falls as F0 e^(−t/τ) towards 0, so 20 % is reached
-    /// τ ln(1/0.8) after the loss, 2.2 ms with the 10 ms observer and 4.5 ms
-    /// with a 20 ms one, about when the filtered rate crosses μ_cld anyway.
-    /// 0.2 sits above the measured 17 % dip and below the 22 % a 20 ms
-    /// decay reaches in the 5 samples `detection`'s tests allow.
-    pub loss_depth: T,
-}
 
 /// What changed at a sample.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]

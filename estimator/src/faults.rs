@@ -56,35 +56,13 @@
 //! processed sample spans the skipped time ([`crate::estimator`]).
 use crate::{c, Real};
 use serde::{Deserialize, Serialize};
+/// This stage's parameters: declared by their rows in [`crate::schema`], generated in
+/// [`crate::params`].
+pub use crate::params::FaultParams;
+
 
 /// Noise multiple of the jump allowance (see the module documentation).
 pub const JUMP_SIGMAS: f64 = 10.0;
-
-/// Thresholds of the sensor supervision (`faults.*`); 0 switches a check off,
-/// and every check is off by default: each needs to know the sensor.
-///
-/// Recommended for the XGZP6847 class on a 12-bit ADC at 1 kHz with the
-/// paper's valves (the simulated gripper): `stuck_readings` 50,
-/// `max_rate_p1` 4e6 Pa/s, `max_rate_p2` 2e6 Pa/s, `step_time` 0.02 s, with
-/// `passive.noise_p1` = `noise_p2` = 80 Pa.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
-pub struct FaultParams<T> {
-    /// A reading equal to this many readings before it is a stuck sensor or
-    /// a dropout (a count).
-    pub stuck_readings: T,
-    /// Fastest change of the active-chamber reading the physics allows, Pa/s.
-    /// The simulated gripper's inflation from a 300 kPa supply through
-    /// 0.1 dm³/(s bar) into 46 mL moves P1 by at most 2 kPa per millisecond,
-    /// noise included; 4e6 Pa/s leaves a factor of two.
-    pub max_rate_p1: T,
-    /// Fastest change of the passive-chamber reading, Pa/s. P2 follows the
-    /// slider (Eq. 22, ∂P2/∂y ≈ P0/S = 1.7 kPa/mm): the calibration rig moves
-    /// it by at most 1.3 kPa per millisecond, a grasp by 0.6; 2e6 Pa/s.
-    pub max_rate_p2: T,
-    /// A jumped level that persists this long is an offset step, s; 0 never
-    /// compensates (jumped readings are rejected until they come back).
-    pub step_time: T,
-}
 
 impl FaultParams<f64> {
     /// The recommended thresholds for the simulated gripper's sensors (see the type).

@@ -19,73 +19,10 @@
 //! closes the fingers (x_f decreases).
 use crate::{c, Real};
 use serde::{Deserialize, Serialize};
+/// This stage's parameters: declared by their rows in [`crate::schema`], generated in
+/// [`crate::params`].
+pub use crate::params::Linkage;
 
-/// Geometry and mass properties of one side of the linkage (paper Table 2), SI.
-///
-/// Defaults ([`crate::schema`]): a plausible gripper (the paper gives no geometry): R = 20 mm, L = 30 mm,
-/// l = 50 mm, θ0 = 90°, y_C = √(L² − R²) so that y = 0 at θ = 90°.
-///
-/// Choices, all parameters (the paper's Table 2 names them without values):
-/// - x_tip = 40 mm, so the fingertip sits at x_f = 40 mm at rest;
-/// - y_E = y_C: E beside C, so the parallelogram C-D-F-E has a level coupler;
-/// - centres of mass at mid-link: r_c2 = L/2, r_c4 = l/2; the bell crank B-C-D
-///   (link 3) has most of its mass near the pivot, r_c3 = R/2 at β0 = 45°
-///   (between CD and CB);
-/// - the finger's centre of mass 20 mm outward of D and 10 mm towards the
-///   tip: s = −20 mm (A5 subtracts s), h = 10 mm;
-/// - masses (3D-printed PLA links, slider with bearings): m1 = 20 g,
-///   m2 = 5 g, m3 = 10 g, m4 = 5 g, m5 = 30 g;
-/// - slender-bar inertias m len²/12: I2 with L, I4 with l, and I3 with the
-///   bell crank's longest arm l.
-///
-/// Over the working stroke |y| ≤ 10 mm this gives θ ∈ [45.4°, 115.0°] and
-/// x_f ∈ [4.9, 61.1] mm, well inside the reach y ∈ (−27.6, 12.4) mm.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
-#[allow(non_snake_case)]
-pub struct Linkage<T> {
-    /// |AB|, slider-to-crank link, m.
-    pub L: T,
-    /// |CB|, crank radius, m.
-    pub R: T,
-    /// |CD| (= |EF|), crank pivot to finger joint, m.
-    pub l: T,
-    /// y coordinate of the fixed pivot C, m (x_C = 0).
-    pub y_C: T,
-    /// Fixed angle between CD and CB, rad.
-    pub theta_0: T,
-    /// Fixed angle between CD and the centre of mass of link 3, rad.
-    pub beta_0: T,
-    /// Fingertip offset along x from joint D, m: x_f = l sin(θ − θ0) + x_tip.
-    pub x_tip: T,
-    /// y coordinate of the fixed pivot E, m (only shifts the potential energy).
-    pub y_E: T,
-    /// Distance A → centre of mass of link 2, m.
-    pub r_c2: T,
-    /// Distance C → centre of mass of link 3, m.
-    pub r_c3: T,
-    /// Distance E → centre of mass of link 4, m.
-    pub r_c4: T,
-    /// Offset of link 5's centre of mass from D along x, m.
-    pub s: T,
-    /// Offset of link 5's centre of mass from D along y, m.
-    pub h: T,
-    /// Mass of the slider (link 1, shared by both sides), kg.
-    pub m1: T,
-    /// Mass of link 2, kg.
-    pub m2: T,
-    /// Mass of link 3, kg.
-    pub m3: T,
-    /// Mass of link 4, kg.
-    pub m4: T,
-    /// Mass of the finger (link 5), kg.
-    pub m5: T,
-    /// Moment of inertia of link 2 about its centre of mass, kg m².
-    pub I2: T,
-    /// Moment of inertia of link 3 about its centre of mass, kg m².
-    pub I3: T,
-    /// Moment of inertia of link 4 about its centre of mass, kg m².
-    pub I4: T,
-}
 
 /// Sine and cosine of the linkage's fixed angles, taken once per parameter set
 /// so that a pose ([`LinkagePoint`]) costs no trigonometric call.

@@ -1,12 +1,14 @@
-//! The parameters: their types, and the `Default`, `cast` and the
-//! by-name table [`SPECS`] generated from the schema ([`crate::schema`]).
-use crate::bellows::Bellows;
-use crate::detection::DetectParams;
+//! The parameters: [`Params`] and its group structs, their `Default`,
+//! `cast` and the by-name table [`SPECS`], all generated from the schema
+//! ([`crate::schema`]).
+//!
+//! The group structs are declared here, by the schema's rows, and the
+//! physics modules re-export the ones they work with
+//! (`crate::bellows::Bellows`, `crate::kinematics::Linkage`,
+//! `crate::detection::DetectParams`, `crate::passive::PassiveParams`,
+//! `crate::stop::StopParams`, `crate::faults::FaultParams`), so a parameter
+//! has no declaration outside its row.
 use crate::dynamics::SpringModel;
-use crate::faults::FaultParams;
-use crate::kinematics::Linkage;
-use crate::passive::PassiveParams;
-use crate::stop::StopParams;
 use crate::{c, Real};
 use serde::{Deserialize, Serialize};
 
@@ -21,152 +23,10 @@ pub enum SpringKind {
     OddPolynomial,
 }
 
-/// Calibration constants (`calib.*`).
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
-#[allow(non_snake_case)]
-pub struct Calib<T> {
-    /// Effective length of the passive chamber S2 = N h0 + S_inactive, m (Eq. 22).
-    pub S: T,
-    /// Rest pressure of the passive chamber P0,2 (absolute), Pa.
-    pub P0: T,
-    /// Take P0 from the first valid P2 sample (a known rest at start-up).
-    pub tare_at_init: bool,
-    /// Thermal time constant of the sealed chamber, s; 0 = isothermal (Eq. 22).
-    pub tau_th: T,
-    /// Effective length of the active chamber S1, m (passive-mode second measurement).
-    pub S1: T,
-    /// Restoring-force law used by the observer.
-    pub spring_model: SpringKind,
-    /// Linear antagonistic stiffness k_a, N/m (paper: 2.3167 N/mm).
-    pub k_a: T,
-    /// Odd polynomial coefficient of y, N/m.
-    pub k1: T,
-    /// Odd polynomial coefficient of y³, N/m³.
-    pub k3: T,
-    /// Odd polynomial coefficient of y⁵, N/m⁵.
-    pub k5: T,
-    /// Zero offset of the P1 sensor, Pa: what it reads above the true
-    /// pressure. Subtracted from every P1 sample before anything else.
-    ///
-    /// Why: F_a = A_eff (P1 − P2) (Eq. 25) turns a P1 offset into a constant
-    /// force that the observer reports as contact force (about 0.1 N per
-    /// kPa on the paper's gripper), a bias of a held grasp. P1 has a known
-    /// zero, atmospheric pressure with the active chamber vented, which the
-    /// force experiment records (`mechano calibrate --force`). P2's offset
-    /// has no such zero (the chamber is sealed) and is left alone: the tare
-    /// of P0 absorbs it for y. Bounded by ±[`MAX_P1_OFFSET`] in the schema.
-    pub P1_offset: T,
-}
-
 /// Largest |calib.P1_offset| accepted, Pa (the schema's bounds): ten times
 /// the zero error of the sensors this gripper uses (XGZP6847 class,
 /// ±600 Pa); more is a wrong unit or a broken sensor, not an offset.
 pub const MAX_P1_OFFSET: f64 = 20e3;
-
-/// Actuator constants (`actuator.*`).
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
-#[allow(non_snake_case)]
-pub struct Actuator<T> {
-    /// Effective piston area at y = 0, m²: F_a = A_eff(y) (P1 − P2) (Eq. 25;
-    /// paper: π d²/4).
-    pub A_eff: T,
-    /// Change of the effective area with extension, m²/m:
-    /// A_eff(y) = A_eff + dA_eff_dy · y at the estimated y.
-    ///
-    /// Why: a bellows' effective area is that of its mean convolution
-    /// diameter, and the convolutions change shape as the bellows extends or
-    /// compresses, so the area is not quite constant over the stroke (on a
-    /// rolling or convoluted bellows typically a fraction of a percent per
-    /// millimetre). The paper treats it as constant; 0, the default, is that.
-    /// `mechano calibrate --area` fits the slope where the data shows one.
-    pub dA_eff_dy: T,
-}
-
-/// Observer constants (`observer.*`).
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
-#[allow(non_snake_case)]
-pub struct ObserverParams<T> {
-    /// Momentum-observer gain K_O, 1/s (Eq. 30–32).
-    pub K_O: T,
-    /// Nominal sample period, s. `step` uses each sample's own `Input::dt`; this is
-    /// the period the FMU sub-steps at.
-    pub dt: T,
-    /// Bandwidth of the velocity filter ω_v, rad/s ([`crate::filter`]).
-    pub omega_v: T,
-    /// Highest bandwidth of the velocity filter during a transient, rad/s
-    /// ([`crate::observer`]); at most ω_v keeps it fixed.
-    pub omega_max: T,
-    /// Highest gain the observer uses during a transient, 1/s
-    /// ([`crate::observer`]); at most K_O keeps the gain fixed at K_O.
-    pub K_max: T,
-    /// Transient threshold n: the mean innovation must leave n of its
-    /// standard deviations before the gain rises ([`crate::observer`]).
-    pub n_sigma: T,
-    /// Model part σ_model of the F_e uncertainty `F_e_sigma`, N.
-    pub sigma_model: T,
-}
-
-/// Every estimator parameter, grouped as the FMU names them.
-///
-/// The facts of each parameter (FMI name, value reference, unit, bounds,
-/// default, variability, equation) are declared once, in [`crate::schema`];
-/// `Default`, `cast` and the bound checks are generated from there.
-///
-/// # Defaults
-///
-/// The paper's gripper where the paper gives numbers, documented choices elsewhere:
-///
-/// - bellows of Table 1, A_eff = π d²/4 = 4.909 cm² (Eq. 25 text);
-/// - S = 58.658 mm (Fig. 11 calibration, in m: ERRATA 5), S1 = S (the two
-///   chambers are the same bellows; calibrate S1 separately if the tubing differs);
-/// - P0 = 101 325 Pa, taken again from the first sample (`tare_at_init`);
-/// - k_a = 2316.7 N/m (measured, Fig. 10b), linear spring model as in Eq. 24;
-/// - τ_th = 0: the paper's isothermal Eq. 22 (set it to the chamber's thermal
-///   time constant to correct fast strokes, ERRATA 6);
-/// - XGZP6847 range −100…+300 kPa gauge: 1.325…401.325 kPa absolute at
-///   standard atmosphere;
-/// - K_O = 100 1/s: a 10 ms force time constant (Eq. 32). The inflation
-///   valve raises a grip force at up to ~100 N/s, which a 20 ms observer
-///   (K_O = 50) trails by more than 1 N (co-simulated against the plant,
-///   Fig. 13 scenario: max error 1.41 N at 50, 0.92 N at 100); the price is
-///   about twice the force noise; K_O T = 0.1;
-/// - transients (`observer.K_max`, `n_sigma`, `omega_max`, [`crate::observer`]):
-///   the gain rises to K_max = 500 1/s when the mean innovation leaves 3 of its
-///   standard deviations. Measured on the demo's recorded runs against the
-///   fixed K_O = 100: Fig. 13 spring p99 error 0.66 → 0.59 N, std 0.186 →
-///   0.172 N; grasp cycles max 1.05 → 1.00 N. Scheduling the velocity
-///   filter's bandwidth too (ω up to 1200 rad/s) made the spring's onset
-///   overshoot to 6.2 N, so `omega_max` defaults to ω_v (off);
-/// - ω_v = 400 rad/s: the default linkage's small-signal modes
-///   √(k_a (∂y/∂θ)²/M) span 25–90 rad/s over |y| ≤ 10 mm, and the type-2
-///   loop follows 90 rad/s within 5 %; ẏ lags 4.6 ms on accelerations, ŷ
-///   not at all on ramps; σ_ŷ = 0.65 σ_y and σ_ẏ = 124 σ_y per second
-///   ([`crate::filter`]); for 50 Pa of sensor noise at rest that is
-///   σ_y = 19 µm and σ_F = 31 mN (16 mN at K_O = 50), mostly from the momentum term
-///   (measured in `tests/noise.rs`; ω_v = 100 rad/s would give less noise
-///   but a 20 % tracking error at the linkage's modes).
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
-pub struct Params<T> {
-    /// Atmospheric pressure, Pa (added to gauge readings, ERRATA 5).
-    pub p_atm: T,
-    /// Inputs are gauge pressures (true) or absolute (false).
-    pub gauge_inputs: bool,
-    /// Lowest plausible absolute pressure from the sensor, Pa.
-    pub p_min: T,
-    /// Highest plausible absolute pressure from the sensor, Pa.
-    pub p_max: T,
-    pub bellows: Bellows<T>,
-    pub calib: Calib<T>,
-    pub actuator: Actuator<T>,
-    pub linkage: Linkage<T>,
-    pub observer: ObserverParams<T>,
-    pub detect: DetectParams<T>,
-    pub passive: PassiveParams<T>,
-    /// Stroke limits of the slider ([`crate::stop`]).
-    pub stop: StopParams<T>,
-    /// Sensor supervision over time (stuck, spike, offset step); all off by default.
-    pub faults: FaultParams<T>,
-}
 
 impl<T: Real> Params<T> {
     /// The restoring-force law selected by `calib.spring_model`.
@@ -287,14 +147,124 @@ macro_rules! to_value {
     };
 }
 
-/// `Default`, `cast`, [`SPECS`] and by-name access from the schema's rows.
+/// A struct from its head, its fields' `[docs] name Kind,`, each typed by
+/// its kind (the scalar `T` for a number), and fields written out to close
+/// it. A muncher rather than a type macro, because `derive` refuses fields
+/// whose type is a macro call.
+macro_rules! typed_struct {
+    ([$($head:tt)*] { $($done:tt)* } { $($tail:tt)* }) => {
+        $($head)* { $($done)* $($tail)* }
+    };
+    ([$($head:tt)*] { $($done:tt)* } $tail:tt [$($doc:tt)*] $f:ident Real, $($rest:tt)*) => {
+        typed_struct!([$($head)*] { $($done)* $($doc)* pub $f: T, } $tail $($rest)*);
+    };
+    ([$($head:tt)*] { $($done:tt)* } $tail:tt [$($doc:tt)*] $f:ident Bool, $($rest:tt)*) => {
+        typed_struct!([$($head)*] { $($done)* $($doc)* pub $f: bool, } $tail $($rest)*);
+    };
+    ([$($head:tt)*] { $($done:tt)* } $tail:tt [$($doc:tt)*] $f:ident Spring, $($rest:tt)*) => {
+        typed_struct!([$($head)*] { $($done)* $($doc)* pub $f: SpringKind, } $tail $($rest)*);
+    };
+}
+
+/// "in m (shown in mm)" for a row's units, "dimensionless" for none.
+macro_rules! unit_doc {
+    ("", "") => {
+        "dimensionless"
+    };
+    ($u:literal, "") => {
+        concat!("in ", $u)
+    };
+    ($u:literal, $du:literal) => {
+        concat!("in ", $u, " (shown in ", $du, ")")
+    };
+}
+
+/// ", Eq. 22" for a row's equation, nothing for none.
+macro_rules! equation_doc {
+    ("") => {
+        ""
+    };
+    ($eq:literal) => {
+        concat!(", ", $eq)
+    };
+}
+
+/// A row's variability in words.
+macro_rules! variability_doc {
+    (Fixed) => {
+        "fixed (set before initialisation)"
+    };
+    (Tunable) => {
+        "tunable (may change between steps)"
+    };
+}
+
+/// The structs, `Default`, `cast`, [`SPECS`] and by-name access from the
+/// schema's rows.
 macro_rules! param_types {
     (()
-        top { $($tf:ident : $tk:ident = $td:expr ;
-            $tvr:literal, $tvar:ident, $tu:literal, $tdu:literal, [$($tr:tt)*], $teq:literal, $tdesc:literal ;)* }
-        $($g:ident : $S:ident = $C:ident { $($f:ident : $k:ident = $d:expr ;
-            $vr:literal, $var:ident, $u:literal, $du:literal, [$($r:tt)*], $eq:literal, $desc:literal ;)* })*
+        $(#[$tm:meta])*
+        top { $($(#[$tfm:meta])* $tf:ident : $tk:ident = $td:expr ;
+            $tvr:literal, $tvar:ident, $tu:tt, $tdu:tt, [$($tr:tt)*], $teq:tt, $tdesc:literal ;)* }
+        $(#[doc = $title:literal] $(#[$gm:meta])*
+        $g:ident : $S:ident = $C:ident { $($(#[$fm:meta])* $f:ident : $k:ident = $d:expr ;
+            $vr:literal, $var:ident, $u:tt, $du:tt, [$($r:tt)*], $eq:tt, $desc:literal ;)* })*
     ) => {
+        typed_struct! {
+            [
+                $(#[$tm])*
+                #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+                pub struct Params<T>
+            ]
+            {}
+            {
+                $(
+                    #[doc = concat!(" The `", stringify!($g), ".*` parameters:", $title)]
+                    pub $g: $S<T>,
+                )*
+            }
+            $([
+                #[doc = concat!(" ", $tdesc, ".")]
+                #[doc = ""]
+                $(#[$tfm])*
+                #[doc = ""]
+                #[doc = concat!(
+                    " `", stringify!($tf), "`: ", unit_doc!($tu, $tdu), equation_doc!($teq), "; ",
+                    variability_doc!($tvar), "; value reference ", stringify!($tvr), "."
+                )]
+            ] $tf $tk,)*
+        }
+
+        $(
+            typed_struct! {
+                [
+                    #[doc = $title]
+                    $(#[$gm])*
+                    #[doc = ""]
+                    #[doc = concat!(
+                        " Declared by the `", stringify!($g), "` group of [`crate::schema`]; ",
+                        "its C mirror is `", stringify!($C), "`."
+                    )]
+                    #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+                    #[allow(non_snake_case)]
+                    pub struct $S<T>
+                ]
+                {}
+                {}
+                $([
+                    #[doc = concat!(" ", $desc, ".")]
+                    #[doc = ""]
+                    $(#[$fm])*
+                    #[doc = ""]
+                    #[doc = concat!(
+                        " `", stringify!($g), ".", stringify!($f), "`: ", unit_doc!($u, $du),
+                        equation_doc!($eq), "; ", variability_doc!($var), "; value reference ",
+                        stringify!($vr), "."
+                    )]
+                ] $f $k,)*
+            }
+        )*
+
         $(
             impl Default for $S<f64> {
                 /// The schema's defaults ([`crate::schema`]; why each, at the type).

@@ -29,29 +29,10 @@
 use crate::gas::ThermalState;
 use crate::{c, Real};
 use serde::{Deserialize, Serialize};
+/// This stage's parameters: declared by their rows in [`crate::schema`], generated in
+/// [`crate::params`].
+pub use crate::params::PassiveParams;
 
-/// Passive-mode constants (`passive.*`).
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
-pub struct PassiveParams<T> {
-    /// Displacement disagreement |y1 − y2| that counts towards a leak, m. Default 1 mm:
-    /// 30 times the Eq. 22 noise for 50 Pa sensor noise, a sixteenth of the stroke.
-    pub leak_threshold: T,
-    /// How long the disagreement must persist, s. Default 0.5 s, longer than a squeeze transient.
-    pub leak_time: T,
-    /// Standard deviation of the P1 sensor noise, Pa. Default 50 Pa (the XGZP6847's
-    /// short-term noise is not published; ±2.5 % of span is its total error band, ERRATA).
-    pub noise_p1: T,
-    /// Standard deviation of the P2 sensor noise, Pa. Default 50 Pa.
-    pub noise_p2: T,
-    /// After sealing, the reference (P1_seal, y_seal) keeps following the samples
-    /// for this long, s, and y comes from P2 alone. Default 5 s, about 5 τ_th:
-    /// the inflow heats the active chamber (a fast fill from a 300 kPa supply
-    /// warms it by some 30 K), and while it cools at constant volume its
-    /// pressure falls by up to ~10 %, which a reference taken at sealing would
-    /// read as up to 7 mm of motion (S1 ≈ 72 mm); after 5 τ_th the remainder is
-    /// below 0.1 mm. 0 re-tares exactly at sealing (a chamber filled slowly).
-    pub settle_time: T,
-}
 
 /// The inputs of one passive-mode sample, all absolute pressures in Pa.
 #[derive(Clone, Copy, Debug)]

@@ -37,29 +37,9 @@
 //! clear of the y that grasps reach.
 use crate::{c, Real};
 use serde::{Deserialize, Serialize};
-
-/// End-stop parameters (`stop.*`).
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
-pub struct StopParams<T> {
-    /// Lower stroke limit (fingers open), m. Default −15 mm, inside the
-    /// antagonistic half-stroke of 16.1 mm (Eq. 11, ERRATA 1).
-    pub y_min: T,
-    /// Upper stroke limit (fingers closed), m. Default 10 mm: the default
-    /// linkage reaches y = 12.4 mm at θ = 0, where ∂y/∂θ vanishes (A11), so
-    /// the gripper is built to stop short of it.
-    pub y_max: T,
-    /// Distance from a limit within which the slider counts as at the stop,
-    /// m. Default 0.5 mm: twice the worst ŷ error of Fig. 12 (0.23 mm), and
-    /// 1.3 mm beyond the largest y of the demo's runs off the stop (8.2 mm in
-    /// the free movement of Fig. 12; grasps stay below 7.7 mm).
-    pub band: T,
-    /// How long the stop state outlasts the band, s. Default 50 ms: after a
-    /// contact loss the slider bounces on the stop of the simulated gripper
-    /// with a period of about 65 ms, out of the band for up to 45 ms each
-    /// time, until the sealed chambers' damping settles it; a grasp within
-    /// 50 ms of leaving a stop is not declared.
-    pub hold: T,
-}
+/// This stage's parameters: declared by their rows in [`crate::schema`], generated in
+/// [`crate::params`].
+pub use crate::params::StopParams;
 
 /// Whether the slider is at a stop, with the hold-off after it left the band.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize, Default)]

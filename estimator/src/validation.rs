@@ -54,10 +54,11 @@ macro_rules! rule {
 /// `check_bounds`: every schema rule of every parameter, in the schema's order.
 macro_rules! bound_checks {
     (()
-        top { $($tf:ident : $tk:ident = $td:expr ;
+        $(#[$tm:meta])*
+        top { $($(#[$tfm:meta])* $tf:ident : $tk:ident = $td:expr ;
             $tvr:literal, $tvar:ident, $tu:literal, $tdu:literal,
             [$($tr:ident $(($($ta:tt)*))?),*], $teq:literal, $tdesc:literal ;)* }
-        $($g:ident : $S:ident = $C:ident { $($f:ident : $k:ident = $d:expr ;
+        $($(#[$gm:meta])* $g:ident : $S:ident = $C:ident { $($(#[$fm:meta])* $f:ident : $k:ident = $d:expr ;
             $vr:literal, $var:ident, $u:literal, $du:literal,
             [$($r:ident $(($($a:tt)*))?),*], $eq:literal, $desc:literal ;)* })*
     ) => {

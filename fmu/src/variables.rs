@@ -120,9 +120,10 @@ macro_rules! row {
 /// parameter of the schema (`estimator::for_each_param!`), in its order.
 macro_rules! variable_table {
     (([$($io:expr,)*])
-        top { $($tf:ident : $tk:ident = $td:expr ;
+        $(#[$tm:meta])*
+        top { $($(#[$tfm:meta])* $tf:ident : $tk:ident = $td:expr ;
             $tvr:literal, $tvar:ident, $tu:literal, $tdu:literal, $tr:tt, $teq:literal, $tdesc:literal ;)* }
-        $($g:ident : $S:ident = $C:ident { $($f:ident : $k:ident = $d:expr ;
+        $($(#[$gm:meta])* $g:ident : $S:ident = $C:ident { $($(#[$fm:meta])* $f:ident : $k:ident = $d:expr ;
             $vr:literal, $var:ident, $u:literal, $du:literal, $r:tt, $eq:literal, $desc:literal ;)* })*
     ) => {
         /// The table (order = order in the model description).
