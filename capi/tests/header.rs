@@ -54,7 +54,7 @@ fn committed_header_matches_the_source() {
     let committed = std::fs::read_to_string(&path).unwrap_or_default();
     assert!(
         committed == fresh,
-        "{} is out of date with capi-core/src/ffi.rs; regenerate it with\n  \
+        "{} is out of date with capi-core (ffi.rs, params_c.rs); regenerate it with\n  \
          MECH_UPDATE_HEADER=1 cargo test -p mechanoreception-capi --test header\n\
          and commit the result",
         path.display()
