@@ -10,9 +10,11 @@
 //! and is refused with a message, never dereferenced. The states the importer
 //! did not free go with the instance, since freeing an instance frees "all
 //! the allocated memory" (FMI 2.0.4 §2.1.6).
+use crate::clock::SimTime;
 use crate::serialize;
 use crate::status::{Fmi2Error, Fmi2Res, Fmi2Result};
-use serde::{de::DeserializeOwned, Serialize};
+use crate::{Capabilities, Model};
+use serde::{de::DeserializeOwned, Deserialize, Serialize};
 use std::collections::HashMap;
 use uuid::Uuid;
 
@@ -135,6 +137,133 @@ impl<T> StateRegistry<T> {
             Some(_) => Ok(()),
             None => Err(self.refuse(Some(h))),
         }
+    }
+}
+
+/// Everything an FMU state holds: the model and the instance's time, its
+/// experiment and `state`, the state-machine state of the standard (`S`).
+/// Both standards' instances keep their live values in one of these, so a
+/// new FMU state is one clone of it and restoring one is one assignment;
+/// its fields, in this order, are the payload of a serialized state.
+#[derive(Clone, Serialize, Deserialize)]
+#[serde(bound = "M: Model, S: Serialize + DeserializeOwned")]
+pub struct Snapshot<M, S> {
+    pub model: M,
+    pub time: SimTime,
+    pub start_time: f64,
+    pub stop_time: Option<f64>,
+    pub state: S,
+}
+
+/// The FMU-state functions of one standard, as its state table names them,
+/// and the words of its messages.
+#[derive(Debug)]
+pub struct StateFunctions<F> {
+    pub get: F,
+    pub set: F,
+    pub free: F,
+    pub size: F,
+    pub serialize: F,
+    pub deserialize: F,
+    /// The capability flags of the model description
+    /// (`canGetAndSetFMUstate` / `canGetAndSetFMUState`, and the serialize one).
+    pub get_and_set_flag: &'static str,
+    pub serialize_flag: &'static str,
+    /// The function that announces a serialized state's size, named when a
+    /// buffer has another one.
+    pub size_name: &'static str,
+}
+
+/// The six FMU-state calls (FMI 2.0.4 §2.1.8, FMI 3.0 §2.2.6.5), written
+/// once for both standards' instances: each checks the state table, then
+/// the model's capability, then works on the instance's
+/// [`StateRegistry`] through checked [`StateHandle`]s.
+pub trait FmuStates {
+    type Model: Model;
+    /// The standard's state-machine state.
+    type State: Copy + Serialize + DeserializeOwned;
+    /// The standard's function names in its state table.
+    type Function: Copy;
+    const FUNCTIONS: StateFunctions<Self::Function>;
+
+    /// The state-table check of function `f`.
+    fn check_call(&self, f: Self::Function) -> Fmi2Result<()>;
+    /// The instance's live values.
+    fn run(&self) -> &Snapshot<Self::Model, Self::State>;
+    fn run_mut(&mut self) -> &mut Snapshot<Self::Model, Self::State>;
+    /// The states this instance handed out.
+    fn registry(&self) -> &StateRegistry<Snapshot<Self::Model, Self::State>>;
+    fn registry_mut(&mut self) -> &mut StateRegistry<Snapshot<Self::Model, Self::State>>;
+    /// The id a serialized state carries: the GUID or instantiation token.
+    fn envelope_id(&self) -> &Uuid;
+
+    /// The state check, then the capability `declared` under the flag `flag`.
+    fn gate(&self, f: Self::Function, declared: bool, flag: &str) -> Fmi2Result<()> {
+        self.check_call(f)?;
+        Capabilities::require(declared, <Self::Model as Model>::INFO.model_name, flag)
+    }
+    /// The check of the get/set/free calls.
+    fn gate_get_set(&self, f: Self::Function) -> Fmi2Result<()> {
+        let declared = <Self::Model as Model>::CAPABILITIES.get_and_set_fmu_state;
+        self.gate(f, declared, Self::FUNCTIONS.get_and_set_flag)
+    }
+    /// The check of the serialization calls.
+    fn gate_serialize(&self, f: Self::Function) -> Fmi2Result<()> {
+        let declared = <Self::Model as Model>::CAPABILITIES.serialize_fmu_state;
+        self.gate(f, declared, Self::FUNCTIONS.serialize_flag)
+    }
+
+    /// `GetFMUstate`: a new state, or an overwrite of `existing` (which the
+    /// importer may pass back for reuse).
+    fn get_fmu_state(&mut self, existing: Option<StateHandle>) -> Fmi2Result<StateHandle> {
+        self.gate_get_set(Self::FUNCTIONS.get)?;
+        let snap = self.run().clone();
+        self.registry_mut().store(existing, snap)
+    }
+
+    /// `SetFMUstate`.
+    fn set_fmu_state(&mut self, h: Option<StateHandle>) -> Fmi2Result {
+        self.gate_get_set(Self::FUNCTIONS.set)?;
+        let snap = self.registry().get(h)?.clone();
+        *self.run_mut() = snap;
+        Ok(Fmi2Res::Ok)
+    }
+
+    /// `FreeFMUstate` (NULL is a no-op).
+    fn free_fmu_state(&mut self, h: Option<StateHandle>) -> Fmi2Result {
+        self.gate_get_set(Self::FUNCTIONS.free)?;
+        if let Some(h) = h {
+            self.registry_mut().remove(h)?;
+        }
+        Ok(Fmi2Res::Ok)
+    }
+
+    /// `SerializedFMUstateSize`.
+    fn serialized_size(&mut self, h: Option<StateHandle>) -> Fmi2Result<usize> {
+        self.gate_serialize(Self::FUNCTIONS.size)?;
+        let snap = self.registry().get(h)?;
+        Ok(encode(self.envelope_id(), snap)?.len())
+    }
+
+    /// `SerializeFMUstate` into a buffer of exactly the announced size.
+    fn serialize_fmu_state(&mut self, h: Option<StateHandle>, out: &mut [u8]) -> Fmi2Result {
+        self.gate_serialize(Self::FUNCTIONS.serialize)?;
+        let snap = self.registry().get(h)?;
+        let blob = encode(self.envelope_id(), snap)?;
+        copy_out(&blob, out, Self::FUNCTIONS.size_name)
+    }
+
+    /// `DeSerializeFMUstate`: checks the envelope, decodes the payload and
+    /// returns a new state (or overwrites `existing`).
+    fn deserialize_fmu_state(
+        &mut self,
+        blob: &[u8],
+        existing: Option<StateHandle>,
+    ) -> Fmi2Result<StateHandle> {
+        self.gate_serialize(Self::FUNCTIONS.deserialize)?;
+        let name = <Self::Model as Model>::INFO.model_name;
+        let snap = decode(self.envelope_id(), blob, name)?;
+        self.registry_mut().store(existing, snap)
     }
 }
 

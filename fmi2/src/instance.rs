@@ -3,14 +3,14 @@
 //! [`Fmi2Result`]; the shims add the function name to the message, log it and
 //! update the state (`fmi2Error` → Error, `fmi2Fatal` → Fatal, FMI 2.0.4 §2.1.3).
 use crate::clock::SimTime;
-use crate::fmu_state::{self, StateHandle, StateRegistry, FMI2_NAMES};
-use crate::logging::{c_string, Log, LogFilter, Logger};
+use crate::fmu_state::{FmuStates, Snapshot, StateFunctions, StateRegistry, FMI2_NAMES};
+use crate::ffi::CallTarget;
+use crate::logging::{c_string, Log, LogFilter, Logger, LOG_STATUS_FATAL};
 use crate::state::{is_allowed, Function, State};
 use crate::status::{Fmi2Error, Fmi2Res, Fmi2Result};
 use crate::types::{fmi2CallbackFunctions, fmi2CoSimulation, fmi2ModelExchange, fmi2Status};
 use crate::variables::{Access, Causality, VarType, Variable};
-use crate::{xml, Capabilities, InstantiateContext, Model};
-use serde::{Deserialize, Serialize};
+use crate::{xml, InstantiateContext, Model};
 use std::ffi::CString;
 use std::path::PathBuf;
 use uuid::Uuid;
@@ -24,27 +24,14 @@ const INSTANCE_MAGIC: u64 = 0x464d_4932_494e_5354; // "FMI2INST"
 /// naively, far below any step size anyone uses.
 pub const TIME_REL_TOL: f64 = 1e-10;
 
-/// Everything an FMU state holds: the model and the instance's time and state.
-#[derive(Clone, Serialize, Deserialize)]
-#[serde(bound = "M: Model")]
-pub struct Snapshot<M: Model> {
-    pub model: M,
-    pub time: SimTime,
-    pub start_time: f64,
-    pub stop_time: Option<f64>,
-    pub state: State,
-}
-
 /// One FMU instance. `repr(C)` keeps `magic` first for every `M`.
 #[repr(C)]
 pub struct Instance<M: Model> {
     magic: u64,
     pub(crate) logger: Logger,
-    pub(crate) state: State,
-    model: M,
-    time: SimTime,
-    start_time: f64,
-    stop_time: Option<f64>,
+    /// The model, the time, the experiment and the state-machine state:
+    /// what an FMU state copies.
+    pub(crate) run: Snapshot<M, State>,
     ctx: InstantiateContext,
     guid: Uuid,
     index: VrIndex,
@@ -53,7 +40,7 @@ pub struct Instance<M: Model> {
     strings: Vec<CString>,
     /// The live FMU states this instance made (see [`crate::fmu_state`]);
     /// those the importer did not free go with the instance.
-    states: StateRegistry<Snapshot<M>>,
+    states: StateRegistry<Snapshot<M, State>>,
 }
 
 /// Turns `fmuResourceLocation` into a folder when it is a `file:` URI
@@ -300,11 +287,13 @@ impl<M: Model> Instance<M> {
         Some(Box::new(Instance {
             magic: INSTANCE_MAGIC,
             logger,
-            state: State::Instantiated,
-            model,
-            time: SimTime::new(0.0),
-            start_time: 0.0,
-            stop_time: None,
+            run: Snapshot {
+                model,
+                time: SimTime::new(0.0),
+                start_time: 0.0,
+                stop_time: None,
+                state: State::Instantiated,
+            },
             ctx,
             guid: ours,
             index,
@@ -331,28 +320,17 @@ impl<M: Model> Instance<M> {
         Box::into_raw(self) as *mut libc::c_void
     }
 
-    /// Whether the magic of a live instance is there (the shims' check).
-    pub(crate) fn is_live(&self) -> bool {
-        self.magic == INSTANCE_MAGIC
-    }
-
-    /// Wipes the magic before the instance is freed, so that a stale pointer
-    /// to the (possibly still mapped) memory is refused by the check.
-    pub(crate) fn kill(&mut self) {
-        self.magic = 0;
-    }
-
     /// The model (for tests and tools).
     pub fn model(&self) -> &M {
-        &self.model
+        &self.run.model
     }
     /// Current state.
     pub fn state(&self) -> State {
-        self.state
+        self.run.state
     }
     /// Current communication time, s.
     pub fn time(&self) -> f64 {
-        self.time.get()
+        self.run.time.get()
     }
     /// The logger.
     pub fn logger(&self) -> &Logger {
@@ -377,8 +355,8 @@ impl<M: Model> Instance<M> {
         self.logger
             .log_status(e.status(), &format!("{fname}: {}", e.message()));
         match e {
-            Fmi2Error::Fatal(_) => self.state = State::Fatal,
-            Fmi2Error::Error(_) if self.state != State::Fatal => self.state = State::Error,
+            Fmi2Error::Fatal(_) => self.run.state = State::Fatal,
+            Fmi2Error::Error(_) if self.run.state != State::Fatal => self.run.state = State::Error,
             _ => {}
         }
         e.status()
@@ -387,10 +365,10 @@ impl<M: Model> Instance<M> {
     /// The state-table check of [`crate::state`].
     #[inline]
     pub fn check(&self, f: Function) -> Fmi2Result<()> {
-        if is_allowed(f, self.state) {
+        if is_allowed(f, self.run.state) {
             Ok(())
         } else {
-            Err(illegal_sequence(self.state))
+            Err(illegal_sequence(self.run.state))
         }
     }
 
@@ -399,7 +377,7 @@ impl<M: Model> Instance<M> {
         f: impl FnOnce(&mut M, &Log) -> Fmi2Result<T>,
     ) -> Fmi2Result<(T, Fmi2Res)> {
         let log = Log::new(&self.logger);
-        let t = f(&mut self.model, &log)?;
+        let t = f(&mut self.run.model, &log)?;
         Ok((
             t,
             if log.warned() {
@@ -432,26 +410,26 @@ impl<M: Model> Instance<M> {
                 )));
             }
         }
-        self.start_time = start;
-        self.stop_time = stop;
-        self.time = SimTime::new(start);
+        self.run.start_time = start;
+        self.run.stop_time = stop;
+        self.run.time = SimTime::new(start);
         Ok(Fmi2Res::Ok)
     }
 
     /// `fmi2EnterInitializationMode`.
     pub fn enter_initialization_mode(&mut self) -> Fmi2Result {
         self.check(Function::EnterInitializationMode)?;
-        self.time = SimTime::new(self.start_time);
-        self.state = State::InitializationMode;
+        self.run.time = SimTime::new(self.run.start_time);
+        self.run.state = State::InitializationMode;
         Ok(Fmi2Res::Ok)
     }
 
     /// `fmi2ExitInitializationMode`: the model validates and builds itself.
     pub fn exit_initialization_mode(&mut self) -> Fmi2Result {
         self.check(Function::ExitInitializationMode)?;
-        let t0 = self.start_time;
+        let t0 = self.run.start_time;
         let ((), res) = self.with_log(|m, log| m.exit_initialization(t0, log))?;
-        self.state = State::StepComplete;
+        self.run.state = State::StepComplete;
         Ok(res)
     }
 
@@ -459,18 +437,18 @@ impl<M: Model> Instance<M> {
     pub fn terminate(&mut self) -> Fmi2Result {
         self.check(Function::Terminate)?;
         let ((), res) = self.with_log(|m, log| m.terminate(log))?;
-        self.state = State::Terminated;
+        self.run.state = State::Terminated;
         Ok(res)
     }
 
     /// `fmi2Reset`: back to Instantiated with the start values (resources are read again).
     pub fn reset(&mut self) -> Fmi2Result {
         self.check(Function::Reset)?;
-        self.model = M::instantiate(&self.ctx).map_err(Fmi2Error::Error)?;
-        self.time = SimTime::new(0.0);
-        self.start_time = 0.0;
-        self.stop_time = None;
-        self.state = State::Instantiated;
+        self.run.model = M::instantiate(&self.ctx).map_err(Fmi2Error::Error)?;
+        self.run.time = SimTime::new(0.0);
+        self.run.start_time = 0.0;
+        self.run.stop_time = None;
+        self.run.state = State::Instantiated;
         Ok(Fmi2Res::Ok)
     }
 
@@ -484,7 +462,7 @@ impl<M: Model> Instance<M> {
         }
         for (vr, o) in vrs.iter().zip(out.iter_mut()) {
             let v = self.index.find(vars, *vr, T::TYPE)?;
-            if let Some(x) = T::read(&v.access, &self.model) {
+            if let Some(x) = T::read(&v.access, &self.run.model) {
                 *o = x.into();
             }
         }
@@ -516,7 +494,7 @@ impl<M: Model> Instance<M> {
         for (vr, o) in vrs.iter().zip(out.iter_mut()) {
             if let Access::String { get, .. } = self.index.find(vars, *vr, VarType::String)?.access
             {
-                let s = c_string(get(&self.model));
+                let s = c_string(get(&self.run.model));
                 *o = s.as_ptr();
                 self.strings.push(s);
             }
@@ -550,7 +528,7 @@ impl<M: Model> Instance<M> {
         let mut any_parameter = false;
         for (vr, x) in vrs.iter().zip(values) {
             let v = self.index.find(vars, *vr, T::TYPE)?;
-            v.settable(self.state).map_err(Fmi2Error::Error)?;
+            v.settable(self.run.state).map_err(Fmi2Error::Error)?;
             if let Some(n) = to(*x)?.number() {
                 v.check_range(n).map_err(Fmi2Error::Error)?;
             }
@@ -563,8 +541,8 @@ impl<M: Model> Instance<M> {
             }
             Ok(())
         };
-        if self.state == State::StepComplete && any_parameter {
-            let mut copy = self.model.clone();
+        if self.run.state == State::StepComplete && any_parameter {
+            let mut copy = self.run.model.clone();
             apply(&self.index, &mut copy)?;
             let log = Log::new(&self.logger);
             copy.parameters_changed(&log)?;
@@ -573,10 +551,10 @@ impl<M: Model> Instance<M> {
             } else {
                 Fmi2Res::Ok
             };
-            self.model = copy;
+            self.run.model = copy;
             Ok(res)
         } else {
-            apply(&self.index, &mut self.model)?;
+            apply(&self.index, &mut self.run.model)?;
             Ok(Fmi2Res::Ok)
         }
     }
@@ -591,7 +569,7 @@ impl<M: Model> Instance<M> {
                 "communicationStepSize = {h} s must be a positive finite number"
             )));
         }
-        let t = self.time.get();
+        let t = self.run.time.get();
         let tol = TIME_REL_TOL * t.abs().max(h);
         if !((tc - t).abs() <= tol) {
             return Err(Fmi2Error::error(format!(
@@ -599,9 +577,9 @@ impl<M: Model> Instance<M> {
                 tc - t
             )));
         }
-        let mut end = self.time;
+        let mut end = self.run.time;
         end.add(h);
-        if let Some(stop) = self.stop_time {
+        if let Some(stop) = self.run.stop_time {
             if end.get() > stop + TIME_REL_TOL * stop.abs().max(h) {
                 return Err(Fmi2Error::error(format!(
                     "a step of {h} s from {t} s would end at {} s, past stopTime = {stop} s",
@@ -612,11 +590,11 @@ impl<M: Model> Instance<M> {
         let t_end = end.get();
         match self.with_log(|m, log| m.do_step(t_end, h, log)) {
             Ok(((), res)) => {
-                self.time = end;
+                self.run.time = end;
                 Ok(res)
             }
             Err(e @ Fmi2Error::Discard(_)) => {
-                self.state = State::StepFailed;
+                self.run.state = State::StepFailed;
                 Err(e)
             }
             Err(e) => Err(e),
@@ -626,96 +604,83 @@ impl<M: Model> Instance<M> {
     /// `fmi2GetRealStatus(fmi2LastSuccessfulTime)`.
     pub fn last_successful_time(&self) -> Fmi2Result<f64> {
         self.check(Function::GetStatus)?;
-        Ok(self.time.get())
+        Ok(self.run.time.get())
     }
 
     /// `fmi2GetBooleanStatus(fmi2Terminated)`: whether the model asks to
     /// stop ([`Model::wants_to_terminate`]).
     pub fn wants_to_terminate(&self) -> Fmi2Result<bool> {
         self.check(Function::GetStatus)?;
-        Ok(self.model.wants_to_terminate())
-    }
-
-    fn snapshot(&self) -> Snapshot<M> {
-        Snapshot {
-            model: self.model.clone(),
-            time: self.time,
-            start_time: self.start_time,
-            stop_time: self.stop_time,
-            state: self.state,
-        }
-    }
-
-    fn restore(&mut self, s: &Snapshot<M>) {
-        self.model = s.model.clone();
-        self.time = s.time;
-        self.start_time = s.start_time;
-        self.stop_time = s.stop_time;
-        self.state = s.state;
-    }
-
-    /// `fmi2GetFMUstate`: a new state, or an overwrite of `existing` (which
-    /// §2.1.8 allows the importer to pass back for reuse).
-    pub fn get_fmu_state(&mut self, existing: Option<StateHandle>) -> Fmi2Result<StateHandle> {
-        self.check(Function::GetFMUstate)?;
-        Capabilities::require(M::CAPABILITIES.get_and_set_fmu_state, M::INFO.model_name, "canGetAndSetFMUstate")?;
-        let snap = self.snapshot();
-        self.states.store(existing, snap)
-    }
-
-    /// `fmi2SetFMUstate`.
-    pub fn set_fmu_state(&mut self, h: Option<StateHandle>) -> Fmi2Result {
-        self.check(Function::SetFMUstate)?;
-        Capabilities::require(M::CAPABILITIES.get_and_set_fmu_state, M::INFO.model_name, "canGetAndSetFMUstate")?;
-        let snap = self.states.get(h)?.clone();
-        self.restore(&snap);
-        Ok(Fmi2Res::Ok)
-    }
-
-    /// `fmi2FreeFMUstate` (NULL is a no-op).
-    pub fn free_fmu_state(&mut self, h: Option<StateHandle>) -> Fmi2Result {
-        self.check(Function::FreeFMUstate)?;
-        Capabilities::require(M::CAPABILITIES.get_and_set_fmu_state, M::INFO.model_name, "canGetAndSetFMUstate")?;
-        if let Some(h) = h {
-            self.states.remove(h)?;
-        }
-        Ok(Fmi2Res::Ok)
-    }
-
-    /// `fmi2SerializedFMUstateSize`.
-    pub fn serialized_size(&mut self, h: Option<StateHandle>) -> Fmi2Result<usize> {
-        self.check(Function::SerializedFMUstateSize)?;
-        Capabilities::require(M::CAPABILITIES.serialize_fmu_state, M::INFO.model_name, "canSerializeFMUstate")?;
-        let snap = self.states.get(h)?;
-        Ok(fmu_state::encode(&self.guid, snap)?.len())
-    }
-
-    /// `fmi2SerializeFMUstate` into a buffer of exactly the announced size.
-    pub fn serialize_fmu_state(&mut self, h: Option<StateHandle>, out: &mut [u8]) -> Fmi2Result {
-        self.check(Function::SerializeFMUstate)?;
-        Capabilities::require(M::CAPABILITIES.serialize_fmu_state, M::INFO.model_name, "canSerializeFMUstate")?;
-        let snap = self.states.get(h)?;
-        let blob = fmu_state::encode(&self.guid, snap)?;
-        fmu_state::copy_out(&blob, out, "fmi2SerializedFMUstateSize")
-    }
-
-    /// `fmi2DeSerializeFMUstate`: checks the envelope, decodes the payload and
-    /// returns a new state (or overwrites `existing`).
-    pub fn deserialize_fmu_state(
-        &mut self,
-        blob: &[u8],
-        existing: Option<StateHandle>,
-    ) -> Fmi2Result<StateHandle> {
-        self.check(Function::DeSerializeFMUstate)?;
-        Capabilities::require(M::CAPABILITIES.serialize_fmu_state, M::INFO.model_name, "canSerializeFMUstate")?;
-        let snap = fmu_state::decode(&self.guid, blob, M::INFO.model_name)?;
-        self.states.store(existing, snap)
+        Ok(self.run.model.wants_to_terminate())
     }
 
     /// Refuses a capability this layer does not have, saying why.
     pub fn unsupported(&self, f: Function, why: &str) -> Fmi2Result {
         self.check(f)?;
         Err(Fmi2Error::error(why.to_owned()))
+    }
+}
+
+/// The FMU-state calls of [`crate::fmu_state::FmuStates`], with the FMI 2.0 names.
+impl<M: Model> FmuStates for Instance<M> {
+    type Model = M;
+    type State = State;
+    type Function = Function;
+    const FUNCTIONS: StateFunctions<Function> = StateFunctions {
+        get: Function::GetFMUstate,
+        set: Function::SetFMUstate,
+        free: Function::FreeFMUstate,
+        size: Function::SerializedFMUstateSize,
+        serialize: Function::SerializeFMUstate,
+        deserialize: Function::DeSerializeFMUstate,
+        get_and_set_flag: "canGetAndSetFMUstate",
+        serialize_flag: "canSerializeFMUstate",
+        size_name: "fmi2SerializedFMUstateSize",
+    };
+    #[inline]
+    fn check_call(&self, f: Function) -> Fmi2Result<()> {
+        self.check(f)
+    }
+    fn run(&self) -> &Snapshot<M, State> {
+        &self.run
+    }
+    fn run_mut(&mut self) -> &mut Snapshot<M, State> {
+        &mut self.run
+    }
+    fn registry(&self) -> &StateRegistry<Snapshot<M, State>> {
+        &self.states
+    }
+    fn registry_mut(&mut self) -> &mut StateRegistry<Snapshot<M, State>> {
+        &mut self.states
+    }
+    fn envelope_id(&self) -> &Uuid {
+        &self.guid
+    }
+}
+
+/// What the shared shim core ([`crate::ffi`]) needs of an FMI 2.0 instance.
+impl<M: Model> CallTarget for Instance<M> {
+    type Status = fmi2Status;
+    const HANDLE: &'static str = "fmi2Component";
+    const ERROR: fmi2Status = fmi2Status::fmi2Error;
+    fn model_name() -> &'static str {
+        M::INFO.model_name
+    }
+    fn is_live(&self) -> bool {
+        self.magic == INSTANCE_MAGIC
+    }
+    fn kill(&mut self) {
+        self.magic = 0;
+    }
+    #[inline]
+    fn finish(&mut self, fname: &str, r: Fmi2Result) -> fmi2Status {
+        Instance::finish(self, fname, r)
+    }
+    fn panicked(&mut self, message: &str) -> fmi2Status {
+        self.run.state = State::Fatal;
+        self.logger
+            .log(fmi2Status::fmi2Fatal, LOG_STATUS_FATAL, message);
+        fmi2Status::fmi2Fatal
     }
 }
 

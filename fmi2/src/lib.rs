@@ -72,6 +72,7 @@
 
 pub mod clock;
 pub mod docs;
+pub mod ffi;
 pub mod fmu_state;
 pub mod instance;
 pub mod logging;

@@ -26,142 +26,49 @@
 //! travels as a checked `StateHandle` (`fmi2::fmu_state`).
 #![allow(clippy::missing_safety_doc)]
 
-use crate::fmu_state::StateHandle;
+use crate::fmu_state::{FmuStates, StateHandle};
 use crate::instance::Instance;
-use crate::logging::LOG_STATUS_FATAL;
+use crate::ffi::{self, opt_str, out_ptr, panic_text, Dialect};
 use crate::state::Function;
 use crate::status::{Fmi2Error, Fmi2Res, Fmi2Result};
 use crate::types::*;
 use crate::Model;
 use libc::{c_char, c_int, size_t};
-use std::any::Any;
-use std::ffi::CStr;
 use std::panic::{catch_unwind, AssertUnwindSafe};
 use std::ptr;
 
-fn panic_text(p: &(dyn Any + Send)) -> String {
-    if let Some(s) = p.downcast_ref::<&str>() {
-        (*s).to_owned()
-    } else if let Some(s) = p.downcast_ref::<String>() {
-        s.clone()
-    } else {
-        "(no message)".to_owned()
-    }
-}
+/// How these shims word a bad array argument.
+const D: Dialect = Dialect { length: "nvr =", values: "value" };
 
-/// The instance behind a component pointer, if it is one of ours and alive.
+/// The instance behind an instance pointer ([`ffi::instance`]).
 ///
 /// # Safety
-/// `c` must be NULL or a pointer returned by [`Instance::into_raw`] (for
-/// this `M`) that has not been freed; the magic check catches most
-/// violations but cannot make them sound.
-pub unsafe fn instance<'a, M: Model>(c: *mut libc::c_void) -> Option<&'a mut Instance<M>> {
-    // SAFETY: the caller's contract: NULL or a live `Instance<M>`, whose
-    // first field (`repr(C)`) is the magic.
-    let inst = unsafe { (c as *mut Instance<M>).as_mut()? };
-    inst.is_live().then_some(inst)
-}
-
-/// `fmi2FreeInstance` / `fmi3FreeInstance`: frees the instance behind `c`
-/// (all its FMU states with it); anything else is ignored.
-///
-/// # Safety
-/// As [`instance`]; `c` must not be used afterwards.
-pub unsafe fn free_raw<M: Model>(c: *mut libc::c_void) {
+/// As [`ffi::instance`].
+pub unsafe fn instance<'a, M: Model>(c: fmi2Component) -> Option<&'a mut Instance<M>> {
     // SAFETY: the caller's contract.
-    if let Some(inst) = unsafe { instance::<M>(c) } {
-        inst.kill();
-        // SAFETY: a live instance came from `Box::into_raw` in `into_raw`,
-        // and is freed once: its magic is gone now.
-        drop(unsafe { Box::from_raw(c as *mut Instance<M>) });
-    }
+    unsafe { ffi::instance(c) }
 }
 
-/// Runs `f` on the instance behind `c` with panic containment.
+/// `fmi2FreeInstance` ([`ffi::free_raw`]).
 ///
 /// # Safety
-/// As [`instance`].
+/// As [`ffi::free_raw`].
+pub unsafe fn free_raw<M: Model>(c: fmi2Component) {
+    // SAFETY: the caller's contract.
+    unsafe { ffi::free_raw::<Instance<M>>(c) }
+}
+
+/// Runs `f` on the instance behind `c` with panic containment ([`ffi::call`]).
+///
+/// # Safety
+/// As [`ffi::instance`].
 unsafe fn call<M: Model>(
     c: fmi2Component,
     fname: &'static str,
     f: impl FnOnce(&mut Instance<M>) -> Fmi2Result,
 ) -> fmi2Status {
     // SAFETY: the caller's contract.
-    let Some(inst) = (unsafe { instance::<M>(c) }) else {
-        // No instance, hence no logger to report through.
-        eprintln!(
-            "{fname}: invalid fmi2Component {c:p} (NULL, freed, or not a {} instance)",
-            M::INFO.model_name
-        );
-        return fmi2Status::fmi2Error;
-    };
-    // The closure borrows the instance only while it runs, so the panic
-    // branch below can reach it again.
-    match catch_unwind(AssertUnwindSafe(|| {
-        let r = f(&mut *inst);
-        inst.finish(fname, r)
-    })) {
-        Ok(status) => status,
-        Err(payload) => {
-            inst.state = crate::state::State::Fatal;
-            let msg = format!("{fname}: the model panicked: {}", panic_text(&*payload));
-            inst.logger
-                .log(fmi2Status::fmi2Fatal, LOG_STATUS_FATAL, &msg);
-            fmi2Status::fmi2Fatal
-        }
-    }
-}
-
-unsafe fn slice<'a, T>(p: *const T, n: usize, what: &str) -> Fmi2Result<&'a [T]> {
-    if n == 0 {
-        Ok(&[])
-    } else if p.is_null() {
-        Err(Fmi2Error::error(format!("{what} is NULL but nvr = {n}")))
-    } else {
-        // SAFETY: the caller's contract: a non-NULL `p` points to `n`
-        // valid elements that outlive `'a`.
-        Ok(unsafe { std::slice::from_raw_parts(p, n) })
-    }
-}
-
-unsafe fn slice_mut<'a, T>(p: *mut T, n: usize, what: &str) -> Fmi2Result<&'a mut [T]> {
-    if n == 0 {
-        Ok(&mut [])
-    } else if p.is_null() {
-        Err(Fmi2Error::error(format!("{what} is NULL but nvr = {n}")))
-    } else {
-        // SAFETY: the caller's contract: a non-NULL `p` points to `n`
-        // valid elements that outlive `'a`.
-        Ok(unsafe { std::slice::from_raw_parts_mut(p, n) })
-    }
-}
-
-unsafe fn out_ptr<'a, T>(p: *mut T, what: &str) -> Fmi2Result<&'a mut T> {
-    // SAFETY: the caller's contract: `p` is NULL or points to a writable `T`
-    // that outlives `'a`.
-    unsafe { p.as_mut() }.ok_or_else(|| Fmi2Error::error(format!("{what} is NULL")))
-}
-
-/// A C string as `&str`; `None` for NULL.
-unsafe fn opt_str<'a>(s: *const c_char, what: &str) -> Fmi2Result<Option<&'a str>> {
-    if s.is_null() {
-        return Ok(None);
-    }
-    // SAFETY: the caller's contract: a non-NULL `s` is a NUL-terminated
-    // string that outlives `'a`.
-    unsafe { CStr::from_ptr(s) }
-        .to_str()
-        .map(Some)
-        .map_err(|_| Fmi2Error::error(format!("{what} is not valid UTF-8")))
-}
-
-/// `value[k]` of `fmi2SetString` as text: NULL and invalid UTF-8 are errors.
-unsafe fn string_value<'a>(p: fmi2String, k: usize) -> Fmi2Result<&'a str> {
-    // SAFETY: the caller's contract, which is `opt_str`'s.
-    match unsafe { opt_str(p, "a string value") }? {
-        Some(s) => Ok(s),
-        None => Err(Fmi2Error::error(format!("value[{k}] is NULL"))),
-    }
+    unsafe { ffi::call(c, fname, f) }
 }
 
 pub unsafe fn get_types_platform() -> *const c_char {
@@ -240,7 +147,7 @@ pub unsafe fn set_debug_logging<M: Model>(
 ) -> fmi2Status {
     unsafe {
         call::<M>(c, "fmi2SetDebugLogging", |i| {
-            let ptrs = slice(categories, n, "categories[]")?;
+            let ptrs = D.slice(categories, n, "categories[]")?;
             let mut names = Vec::with_capacity(n);
             for (k, p) in ptrs.iter().enumerate() {
                 match opt_str(*p, "a category")? {
@@ -300,7 +207,7 @@ pub unsafe fn get_real<M: Model>(
 ) -> fmi2Status {
     unsafe {
         call::<M>(c, "fmi2GetReal", |i| {
-            i.get_real(slice(vr, n, "vr[]")?, slice_mut(value, n, "value[]")?)
+            i.get_real(D.slice(vr, n, "vr[]")?, D.slice_mut(value, n, "value[]")?)
         })
     }
 }
@@ -312,7 +219,7 @@ pub unsafe fn get_integer<M: Model>(
 ) -> fmi2Status {
     unsafe {
         call::<M>(c, "fmi2GetInteger", |i| {
-            i.get_integer(slice(vr, n, "vr[]")?, slice_mut(value, n, "value[]")?)
+            i.get_integer(D.slice(vr, n, "vr[]")?, D.slice_mut(value, n, "value[]")?)
         })
     }
 }
@@ -324,7 +231,7 @@ pub unsafe fn get_boolean<M: Model>(
 ) -> fmi2Status {
     unsafe {
         call::<M>(c, "fmi2GetBoolean", |i| {
-            i.get_boolean(slice(vr, n, "vr[]")?, slice_mut(value, n, "value[]")?)
+            i.get_boolean(D.slice(vr, n, "vr[]")?, D.slice_mut(value, n, "value[]")?)
         })
     }
 }
@@ -336,7 +243,7 @@ pub unsafe fn get_string<M: Model>(
 ) -> fmi2Status {
     unsafe {
         call::<M>(c, "fmi2GetString", |i| {
-            i.get_string(slice(vr, n, "vr[]")?, slice_mut(value, n, "value[]")?)
+            i.get_string(D.slice(vr, n, "vr[]")?, D.slice_mut(value, n, "value[]")?)
         })
     }
 }
@@ -349,7 +256,7 @@ pub unsafe fn set_real<M: Model>(
 ) -> fmi2Status {
     unsafe {
         call::<M>(c, "fmi2SetReal", |i| {
-            i.set(slice(vr, n, "vr[]")?, slice(value, n, "value[]")?)
+            i.set(D.slice(vr, n, "vr[]")?, D.slice(value, n, "value[]")?)
         })
     }
 }
@@ -361,7 +268,7 @@ pub unsafe fn set_integer<M: Model>(
 ) -> fmi2Status {
     unsafe {
         call::<M>(c, "fmi2SetInteger", |i| {
-            i.set(slice(vr, n, "vr[]")?, slice(value, n, "value[]")?)
+            i.set(D.slice(vr, n, "vr[]")?, D.slice(value, n, "value[]")?)
         })
     }
 }
@@ -373,8 +280,8 @@ pub unsafe fn set_boolean<M: Model>(
 ) -> fmi2Status {
     unsafe {
         call::<M>(c, "fmi2SetBoolean", |i| {
-            let vals = slice(value, n, "value[]")?;
-            i.set_mapped(slice(vr, n, "vr[]")?, vals, |b| Ok(b != fmi2False))
+            let vals = D.slice(value, n, "value[]")?;
+            i.set_mapped(D.slice(vr, n, "vr[]")?, vals, |b| Ok(b != fmi2False))
         })
     }
 }
@@ -386,14 +293,14 @@ pub unsafe fn set_string<M: Model>(
 ) -> fmi2Status {
     unsafe {
         call::<M>(c, "fmi2SetString", |i| {
-            let vals = slice(value, n, "value[]")?;
+            let vals = D.slice(value, n, "value[]")?;
             // Every string is checked before the references, as the message
             // order has always been; `set_mapped` then reads them again in place.
             for (k, p) in vals.iter().enumerate() {
-                string_value(*p, k)?;
+                D.string_value(*p, k)?;
             }
             // (So the position in this closure's error text is never shown.)
-            i.set_mapped(slice(vr, n, "vr[]")?, vals, |p| string_value(p, 0))
+            i.set_mapped(D.slice(vr, n, "vr[]")?, vals, |p| D.string_value(p, 0))
         })
     }
 }
@@ -447,7 +354,7 @@ pub unsafe fn serialize_fmu_state<M: Model>(
 ) -> fmi2Status {
     unsafe {
         call::<M>(c, "fmi2SerializeFMUstate", |i| {
-            let out = slice_mut(bytes as *mut u8, size, "serializedState[]")?;
+            let out = D.slice_mut(bytes as *mut u8, size, "serializedState[]")?;
             i.serialize_fmu_state(StateHandle::from_ptr(state), out)
         })
     }
@@ -460,7 +367,7 @@ pub unsafe fn de_serialize_fmu_state<M: Model>(
 ) -> fmi2Status {
     unsafe {
         call::<M>(c, "fmi2DeSerializeFMUstate", |i| {
-            let blob = slice(bytes as *const u8, size, "serializedState[]")?;
+            let blob = D.slice(bytes as *const u8, size, "serializedState[]")?;
             let slot = out_ptr(state, "FMUstate (fmi2FMUstate*)")?;
             *slot = i
                 .deserialize_fmu_state(blob, StateHandle::from_ptr(*slot))?

@@ -12,15 +12,15 @@
 use crate::state::{is_allowed, Function, State};
 use crate::types::{fmi3InstanceEnvironment, fmi3LogMessageCallback, fmi3Status};
 use fmi2::clock::SimTime;
+use fmi2::ffi::CallTarget;
 use fmi2::instance::{resource_dir_from_uri, GetValue, SetValue, VrIndex, TIME_REL_TOL};
 use fmi2::logging::{
     c_string, LogFilter, LogSink, LOG_STATUS_ERROR, LOG_STATUS_FATAL, LOG_STATUS_WARNING,
 };
 use fmi2::types::fmi2Status;
 use fmi2::variables::{Access, Causality, VarType, Variable};
-use fmi2::{Capabilities, Fmi2Error, Fmi2Res, Fmi2Result, InstantiateContext, Log, Model};
-use serde::{Deserialize, Serialize};
-use fmi2::fmu_state::{self, StateHandle, StateNames, StateRegistry};
+use fmi2::{Fmi2Error, Fmi2Res, Fmi2Result, InstantiateContext, Log, Model};
+use fmi2::fmu_state::{FmuStates, Snapshot, StateFunctions, StateNames, StateRegistry};
 use std::ffi::CString;
 use std::path::PathBuf;
 use uuid::Uuid;
@@ -88,17 +88,6 @@ impl LogSink for Logger {
     }
 }
 
-/// Everything an FMU state holds: the model and the instance's time and state.
-#[derive(Clone, Serialize, Deserialize)]
-#[serde(bound = "M: Model")]
-pub struct Snapshot<M: Model> {
-    pub model: M,
-    pub time: SimTime,
-    pub start_time: f64,
-    pub stop_time: Option<f64>,
-    pub state: State,
-}
-
 /// How FMI 3.0 names the FMU state and its transfer functions, for the
 /// messages of the shared registry (`fmi2::fmu_state`).
 pub const FMI3_NAMES: StateNames = StateNames {
@@ -123,11 +112,9 @@ pub struct InstantiateArgs<'a> {
 pub struct Instance<M: Model> {
     magic: u64,
     pub(crate) logger: Logger,
-    pub(crate) state: State,
-    model: M,
-    time: SimTime,
-    start_time: f64,
-    stop_time: Option<f64>,
+    /// The model, the time, the experiment and the state-machine state:
+    /// what an FMU state copies.
+    pub(crate) run: Snapshot<M, State>,
     ctx: InstantiateContext,
     token: Uuid,
     index: VrIndex,
@@ -137,7 +124,7 @@ pub struct Instance<M: Model> {
     strings: Vec<CString>,
     /// The live FMU states this instance made (`fmi2::fmu_state`, shared
     /// with the FMI 2.0 layer); freed with it.
-    states: StateRegistry<Snapshot<M>>,
+    states: StateRegistry<Snapshot<M, State>>,
 }
 
 /// The model's instantiation token: derived from the same canonical text
@@ -244,11 +231,13 @@ impl<M: Model> Instance<M> {
         Some(Box::new(Instance {
             magic: INSTANCE_MAGIC,
             logger,
-            state: State::Instantiated,
-            model,
-            time: SimTime::new(0.0),
-            start_time: 0.0,
-            stop_time: None,
+            run: Snapshot {
+                model,
+                time: SimTime::new(0.0),
+                start_time: 0.0,
+                stop_time: None,
+                state: State::Instantiated,
+            },
             ctx,
             token: ours,
             index: VrIndex::new(M::variables()),
@@ -276,28 +265,17 @@ impl<M: Model> Instance<M> {
         Box::into_raw(self) as *mut libc::c_void
     }
 
-    /// Whether the magic of a live instance is there (the shims' check).
-    pub(crate) fn is_live(&self) -> bool {
-        self.magic == INSTANCE_MAGIC
-    }
-
-    /// Wipes the magic before the instance is freed, so that a stale pointer
-    /// to the (possibly still mapped) memory is refused by the check.
-    pub(crate) fn kill(&mut self) {
-        self.magic = 0;
-    }
-
     /// The model (for tests and tools).
     pub fn model(&self) -> &M {
-        &self.model
+        &self.run.model
     }
     /// Current state.
     pub fn state(&self) -> State {
-        self.state
+        self.run.state
     }
     /// Current communication time, s.
     pub fn time(&self) -> f64 {
-        self.time.get()
+        self.run.time.get()
     }
 
     /// Records the outcome of a call: logs a failure as "fmi3X: message" and
@@ -317,8 +295,8 @@ impl<M: Model> Instance<M> {
         self.logger
             .log_status(status, &format!("{fname}: {}", e.message()));
         match e {
-            Fmi2Error::Fatal(_) => self.state = State::Fatal,
-            Fmi2Error::Error(_) if self.state != State::Fatal => self.state = State::Error,
+            Fmi2Error::Fatal(_) => self.run.state = State::Fatal,
+            Fmi2Error::Error(_) if self.run.state != State::Fatal => self.run.state = State::Error,
             _ => {}
         }
         status
@@ -327,10 +305,10 @@ impl<M: Model> Instance<M> {
     /// The state-table check of [`crate::state`].
     #[inline]
     pub fn check(&self, f: Function) -> Fmi2Result<()> {
-        if is_allowed(f, self.state) {
+        if is_allowed(f, self.run.state) {
             Ok(())
         } else {
-            Err(illegal_sequence(self.state))
+            Err(illegal_sequence(self.run.state))
         }
     }
 
@@ -339,7 +317,7 @@ impl<M: Model> Instance<M> {
         f: impl FnOnce(&mut M, &Log) -> Fmi2Result<T>,
     ) -> Fmi2Result<(T, Fmi2Res)> {
         let log = Log::with_sink(&self.logger);
-        let t = f(&mut self.model, &log)?;
+        let t = f(&mut self.run.model, &log)?;
         Ok((
             t,
             if log.warned() {
@@ -374,10 +352,10 @@ impl<M: Model> Instance<M> {
                 )));
             }
         }
-        self.start_time = start;
-        self.stop_time = stop;
-        self.time = SimTime::new(start);
-        self.state = State::InitializationMode;
+        self.run.start_time = start;
+        self.run.stop_time = stop;
+        self.run.time = SimTime::new(start);
+        self.run.state = State::InitializationMode;
         Ok(Fmi2Res::Ok)
     }
 
@@ -385,9 +363,9 @@ impl<M: Model> Instance<M> {
     /// without Event Mode the instance goes straight to Step Mode.
     pub fn exit_initialization_mode(&mut self) -> Fmi2Result {
         self.check(Function::ExitInitializationMode)?;
-        let t0 = self.start_time;
+        let t0 = self.run.start_time;
         let ((), res) = self.with_log(|m, log| m.exit_initialization(t0, log))?;
-        self.state = State::StepMode;
+        self.run.state = State::StepMode;
         Ok(res)
     }
 
@@ -395,18 +373,18 @@ impl<M: Model> Instance<M> {
     pub fn terminate(&mut self) -> Fmi2Result {
         self.check(Function::Terminate)?;
         let ((), res) = self.with_log(|m, log| m.terminate(log))?;
-        self.state = State::Terminated;
+        self.run.state = State::Terminated;
         Ok(res)
     }
 
     /// `fmi3Reset`: back to Instantiated with the start values.
     pub fn reset(&mut self) -> Fmi2Result {
         self.check(Function::Reset)?;
-        self.model = M::instantiate(&self.ctx).map_err(Fmi2Error::Error)?;
-        self.time = SimTime::new(0.0);
-        self.start_time = 0.0;
-        self.stop_time = None;
-        self.state = State::Instantiated;
+        self.run.model = M::instantiate(&self.ctx).map_err(Fmi2Error::Error)?;
+        self.run.time = SimTime::new(0.0);
+        self.run.start_time = 0.0;
+        self.run.stop_time = None;
+        self.run.state = State::Instantiated;
         Ok(Fmi2Res::Ok)
     }
 
@@ -443,7 +421,7 @@ impl<M: Model> Instance<M> {
         }
         for (vr, o) in vrs.iter().zip(out.iter_mut()) {
             let v = self.find(*vr, Some(T::TYPE), name)?;
-            if let Some(x) = T::read(&v.access, &self.model) {
+            if let Some(x) = T::read(&v.access, &self.run.model) {
                 *o = x.into();
             }
         }
@@ -461,10 +439,10 @@ impl<M: Model> Instance<M> {
         }
         for (vr, o) in vrs.iter().zip(out.iter_mut()) {
             *o = if *vr == tvr {
-                self.time.get()
+                self.run.time.get()
             } else {
                 let v = self.find(*vr, Some(VarType::Real), "Float64")?;
-                f64::read(&v.access, &self.model).unwrap_or(f64::NAN)
+                f64::read(&v.access, &self.run.model).unwrap_or(f64::NAN)
             };
         }
         Ok(Fmi2Res::Ok)
@@ -482,7 +460,7 @@ impl<M: Model> Instance<M> {
             if let Access::String { get, .. } =
                 self.find(*vr, Some(VarType::String), "String")?.access
             {
-                let s = c_string(get(&self.model));
+                let s = c_string(get(&self.run.model));
                 *o = s.as_ptr();
                 self.strings.push(s);
             }
@@ -523,7 +501,7 @@ impl<M: Model> Instance<M> {
         self.check(Function::SetVariables)?;
         Self::scalars(vrs.len(), values.len())?;
         let name = type_name(T::TYPE);
-        let rules = self.state.fmi2_equivalent();
+        let rules = self.run.state.fmi2_equivalent();
         let mut any_parameter = false;
         for (vr, x) in vrs.iter().zip(values) {
             let v = self.find(*vr, Some(T::TYPE), name)?;
@@ -540,8 +518,8 @@ impl<M: Model> Instance<M> {
             }
             Ok(())
         };
-        if self.state == State::StepMode && any_parameter {
-            let mut copy = self.model.clone();
+        if self.run.state == State::StepMode && any_parameter {
+            let mut copy = self.run.model.clone();
             apply(&self.index, &mut copy)?;
             let log = Log::with_sink(&self.logger);
             copy.parameters_changed(&log)?;
@@ -550,10 +528,10 @@ impl<M: Model> Instance<M> {
             } else {
                 Fmi2Res::Ok
             };
-            self.model = copy;
+            self.run.model = copy;
             Ok(res)
         } else {
-            apply(&self.index, &mut self.model)?;
+            apply(&self.index, &mut self.run.model)?;
             Ok(Fmi2Res::Ok)
         }
     }
@@ -572,7 +550,7 @@ impl<M: Model> Instance<M> {
                 "communicationStepSize = {h} s must be a positive finite number"
             )));
         }
-        let t = self.time.get();
+        let t = self.run.time.get();
         let tol = TIME_REL_TOL * t.abs().max(h);
         if !((tc - t).abs() <= tol) {
             return Err(Fmi2Error::error(format!(
@@ -580,9 +558,9 @@ impl<M: Model> Instance<M> {
                 tc - t
             )));
         }
-        let mut end = self.time;
+        let mut end = self.run.time;
         end.add(h);
-        if let Some(stop) = self.stop_time {
+        if let Some(stop) = self.run.stop_time {
             if end.get() > stop + TIME_REL_TOL * stop.abs().max(h) {
                 return Err(Fmi2Error::error(format!(
                     "a step of {h} s from {t} s would end at {} s, past stopTime = {stop} s",
@@ -593,90 +571,15 @@ impl<M: Model> Instance<M> {
         let t_end = end.get();
         match self.with_log(|m, log| m.do_step(t_end, h, log)) {
             Ok(((), res)) => {
-                self.time = end;
+                self.run.time = end;
                 Ok((t_end, res))
             }
             Err(e @ Fmi2Error::Discard(_)) => {
-                self.state = State::StepDiscarded;
+                self.run.state = State::StepDiscarded;
                 Err(e)
             }
             Err(e) => Err(e),
         }
-    }
-
-    fn snapshot(&self) -> Snapshot<M> {
-        Snapshot {
-            model: self.model.clone(),
-            time: self.time,
-            start_time: self.start_time,
-            stop_time: self.stop_time,
-            state: self.state,
-        }
-    }
-
-    fn restore(&mut self, s: &Snapshot<M>) {
-        self.model = s.model.clone();
-        self.time = s.time;
-        self.start_time = s.start_time;
-        self.stop_time = s.stop_time;
-        self.state = s.state;
-    }
-
-    /// `fmi3GetFMUState`: a new state, or an overwrite of `existing`.
-    pub fn get_fmu_state(&mut self, existing: Option<StateHandle>) -> Fmi2Result<StateHandle> {
-        self.check(Function::GetFMUState)?;
-        Capabilities::require(M::CAPABILITIES.get_and_set_fmu_state, M::INFO.model_name, "canGetAndSetFMUState")?;
-        let snap = self.snapshot();
-        self.states.store(existing, snap)
-    }
-
-    /// `fmi3SetFMUState`.
-    pub fn set_fmu_state(&mut self, h: Option<StateHandle>) -> Fmi2Result {
-        self.check(Function::SetFMUState)?;
-        Capabilities::require(M::CAPABILITIES.get_and_set_fmu_state, M::INFO.model_name, "canGetAndSetFMUState")?;
-        let snap = self.states.get(h)?.clone();
-        self.restore(&snap);
-        Ok(Fmi2Res::Ok)
-    }
-
-    /// `fmi3FreeFMUState` (NULL is a no-op).
-    pub fn free_fmu_state(&mut self, h: Option<StateHandle>) -> Fmi2Result {
-        self.check(Function::FreeFMUState)?;
-        Capabilities::require(M::CAPABILITIES.get_and_set_fmu_state, M::INFO.model_name, "canGetAndSetFMUState")?;
-        if let Some(h) = h {
-            self.states.remove(h)?;
-        }
-        Ok(Fmi2Res::Ok)
-    }
-
-    /// `fmi3SerializedFMUStateSize`.
-    pub fn serialized_size(&mut self, h: Option<StateHandle>) -> Fmi2Result<usize> {
-        self.check(Function::SerializedFMUStateSize)?;
-        Capabilities::require(M::CAPABILITIES.serialize_fmu_state, M::INFO.model_name, "canSerializeFMUState")?;
-        let snap = self.states.get(h)?;
-        Ok(fmu_state::encode(&self.token, snap)?.len())
-    }
-
-    /// `fmi3SerializeFMUState` into a buffer of exactly the announced size.
-    pub fn serialize_fmu_state(&mut self, h: Option<StateHandle>, out: &mut [u8]) -> Fmi2Result {
-        self.check(Function::SerializeFMUState)?;
-        Capabilities::require(M::CAPABILITIES.serialize_fmu_state, M::INFO.model_name, "canSerializeFMUState")?;
-        let snap = self.states.get(h)?;
-        let blob = fmu_state::encode(&self.token, snap)?;
-        fmu_state::copy_out(&blob, out, "fmi3SerializedFMUStateSize")
-    }
-
-    /// `fmi3DeserializeFMUState`: checks the envelope, decodes the payload
-    /// and returns a new state (or overwrites `existing`).
-    pub fn deserialize_fmu_state(
-        &mut self,
-        blob: &[u8],
-        existing: Option<StateHandle>,
-    ) -> Fmi2Result<StateHandle> {
-        self.check(Function::DeserializeFMUState)?;
-        Capabilities::require(M::CAPABILITIES.serialize_fmu_state, M::INFO.model_name, "canSerializeFMUState")?;
-        let snap = fmu_state::decode(&self.token, blob, M::INFO.model_name)?;
-        self.states.store(existing, snap)
     }
 
     /// Refuses a capability this layer does not have, saying why (after the
@@ -716,6 +619,69 @@ fn lookup<M: Model>(
         )));
     }
     Ok(v)
+}
+
+/// The FMU-state calls of [`fmi2::fmu_state::FmuStates`], with the FMI 3.0 names.
+impl<M: Model> FmuStates for Instance<M> {
+    type Model = M;
+    type State = State;
+    type Function = Function;
+    const FUNCTIONS: StateFunctions<Function> = StateFunctions {
+        get: Function::GetFMUState,
+        set: Function::SetFMUState,
+        free: Function::FreeFMUState,
+        size: Function::SerializedFMUStateSize,
+        serialize: Function::SerializeFMUState,
+        deserialize: Function::DeserializeFMUState,
+        get_and_set_flag: "canGetAndSetFMUState",
+        serialize_flag: "canSerializeFMUState",
+        size_name: "fmi3SerializedFMUStateSize",
+    };
+    #[inline]
+    fn check_call(&self, f: Function) -> Fmi2Result<()> {
+        self.check(f)
+    }
+    fn run(&self) -> &Snapshot<M, State> {
+        &self.run
+    }
+    fn run_mut(&mut self) -> &mut Snapshot<M, State> {
+        &mut self.run
+    }
+    fn registry(&self) -> &StateRegistry<Snapshot<M, State>> {
+        &self.states
+    }
+    fn registry_mut(&mut self) -> &mut StateRegistry<Snapshot<M, State>> {
+        &mut self.states
+    }
+    fn envelope_id(&self) -> &Uuid {
+        &self.token
+    }
+}
+
+/// What the shared shim core (`fmi2::ffi`) needs of an FMI 3.0 instance.
+impl<M: Model> CallTarget for Instance<M> {
+    type Status = fmi3Status;
+    const HANDLE: &'static str = "fmi3Instance";
+    const ERROR: fmi3Status = fmi3Status::fmi3Error;
+    fn model_name() -> &'static str {
+        M::INFO.model_name
+    }
+    fn is_live(&self) -> bool {
+        self.magic == INSTANCE_MAGIC
+    }
+    fn kill(&mut self) {
+        self.magic = 0;
+    }
+    #[inline]
+    fn finish(&mut self, fname: &str, r: Fmi2Result) -> fmi3Status {
+        Instance::finish(self, fname, r)
+    }
+    fn panicked(&mut self, message: &str) -> fmi3Status {
+        self.run.state = State::Fatal;
+        self.logger
+            .send(fmi3Status::fmi3Fatal, LOG_STATUS_FATAL, message);
+        fmi3Status::fmi3Fatal
+    }
 }
 
 #[cold]

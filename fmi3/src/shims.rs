@@ -26,140 +26,45 @@
 use crate::instance::{Instance, InstantiateArgs};
 use crate::state::Function;
 use crate::types::*;
-use fmi2::fmu_state::StateHandle;
-use fmi2::logging::LOG_STATUS_FATAL;
+use fmi2::fmu_state::{FmuStates, StateHandle};
+use fmi2::ffi::{self, opt_str, out_ptr, panic_text, Dialect};
 use fmi2::{Fmi2Error, Fmi2Res, Fmi2Result, Model};
 use libc::{c_char, size_t};
-use std::any::Any;
-use std::ffi::CStr;
 use std::panic::{catch_unwind, AssertUnwindSafe};
 use std::ptr;
 
-fn panic_text(p: &(dyn Any + Send)) -> String {
-    if let Some(s) = p.downcast_ref::<&str>() {
-        (*s).to_owned()
-    } else if let Some(s) = p.downcast_ref::<String>() {
-        s.clone()
-    } else {
-        "(no message)".to_owned()
-    }
-}
+/// How these shims word a bad array argument.
+const D: Dialect = Dialect { length: "its length is", values: "values" };
 
-/// The instance behind an instance pointer, if it is one of ours and alive.
+/// The instance behind an instance pointer ([`ffi::instance`]).
 ///
 /// # Safety
-/// `c` must be NULL or a pointer returned by [`Instance::into_raw`] (for
-/// this `M`) that has not been freed; the magic check catches most
-/// violations but cannot make them sound.
+/// As [`ffi::instance`].
 pub unsafe fn instance<'a, M: Model>(c: fmi3Instance) -> Option<&'a mut Instance<M>> {
-    // SAFETY: the caller's contract: NULL or a live `Instance<M>`, whose
-    // first field (`repr(C)`) is the magic.
-    let inst = unsafe { (c as *mut Instance<M>).as_mut()? };
-    inst.is_live().then_some(inst)
+    // SAFETY: the caller's contract.
+    unsafe { ffi::instance(c) }
 }
 
-/// `fmi3FreeInstance`: frees the instance behind `c` (all its FMU states
-/// with it); anything else is ignored.
+/// `fmi3FreeInstance` ([`ffi::free_raw`]).
 ///
 /// # Safety
-/// As [`instance`]; `c` must not be used afterwards.
+/// As [`ffi::free_raw`].
 pub unsafe fn free_raw<M: Model>(c: fmi3Instance) {
     // SAFETY: the caller's contract.
-    if let Some(inst) = unsafe { instance::<M>(c) } {
-        inst.kill();
-        // SAFETY: a live instance came from `Box::into_raw` in `into_raw`,
-        // and is freed once: its magic is gone now.
-        drop(unsafe { Box::from_raw(c as *mut Instance<M>) });
-    }
+    unsafe { ffi::free_raw::<Instance<M>>(c) }
 }
 
-/// Runs `f` on the instance behind `c` with panic containment.
+/// Runs `f` on the instance behind `c` with panic containment ([`ffi::call`]).
 ///
 /// # Safety
-/// As [`instance`].
+/// As [`ffi::instance`].
 pub unsafe fn call<M: Model>(
     c: fmi3Instance,
     fname: &'static str,
     f: impl FnOnce(&mut Instance<M>) -> Fmi2Result,
 ) -> fmi3Status {
     // SAFETY: the caller's contract.
-    let Some(inst) = (unsafe { instance::<M>(c) }) else {
-        eprintln!(
-            "{fname}: invalid fmi3Instance {c:p} (NULL, freed, or not a {} instance)",
-            M::INFO.model_name
-        );
-        return fmi3Status::fmi3Error;
-    };
-    // The closure borrows the instance only while it runs, so the panic
-    // branch below can reach it again.
-    match catch_unwind(AssertUnwindSafe(|| {
-        let r = f(&mut *inst);
-        inst.finish(fname, r)
-    })) {
-        Ok(status) => status,
-        Err(payload) => {
-            inst.state = crate::state::State::Fatal;
-            let msg = format!("{fname}: the model panicked: {}", panic_text(&*payload));
-            inst.logger
-                .send(fmi3Status::fmi3Fatal, LOG_STATUS_FATAL, &msg);
-            fmi3Status::fmi3Fatal
-        }
-    }
-}
-
-pub unsafe fn slice<'a, T>(p: *const T, n: usize, what: &str) -> Fmi2Result<&'a [T]> {
-    if n == 0 {
-        Ok(&[])
-    } else if p.is_null() {
-        Err(Fmi2Error::error(format!(
-            "{what} is NULL but its length is {n}"
-        )))
-    } else {
-        // SAFETY: the caller's contract: a non-NULL `p` points to `n`
-        // valid elements that outlive `'a`.
-        Ok(unsafe { std::slice::from_raw_parts(p, n) })
-    }
-}
-
-pub unsafe fn slice_mut<'a, T>(p: *mut T, n: usize, what: &str) -> Fmi2Result<&'a mut [T]> {
-    if n == 0 {
-        Ok(&mut [])
-    } else if p.is_null() {
-        Err(Fmi2Error::error(format!(
-            "{what} is NULL but its length is {n}"
-        )))
-    } else {
-        // SAFETY: the caller's contract: a non-NULL `p` points to `n`
-        // valid elements that outlive `'a`.
-        Ok(unsafe { std::slice::from_raw_parts_mut(p, n) })
-    }
-}
-
-unsafe fn out_ptr<'a, T>(p: *mut T, what: &str) -> Fmi2Result<&'a mut T> {
-    // SAFETY: the caller's contract: `p` is NULL or points to a writable `T`
-    // that outlives `'a`.
-    unsafe { p.as_mut() }.ok_or_else(|| Fmi2Error::error(format!("{what} is NULL")))
-}
-
-/// A C string as `&str`; `None` for NULL.
-unsafe fn opt_str<'a>(s: *const c_char, what: &str) -> Fmi2Result<Option<&'a str>> {
-    if s.is_null() {
-        return Ok(None);
-    }
-    // SAFETY: the caller's contract: a non-NULL `s` is a NUL-terminated
-    // string that outlives `'a`.
-    unsafe { CStr::from_ptr(s) }
-        .to_str()
-        .map(Some)
-        .map_err(|_| Fmi2Error::error(format!("{what} is not valid UTF-8")))
-}
-
-unsafe fn string_value<'a>(p: fmi3String, k: usize) -> Fmi2Result<&'a str> {
-    // SAFETY: the caller's contract, which is `opt_str`'s.
-    match unsafe { opt_str(p, "a string value") }? {
-        Some(s) => Ok(s),
-        None => Err(Fmi2Error::error(format!("values[{k}] is NULL"))),
-    }
+    unsafe { ffi::call(c, fname, f) }
 }
 
 pub unsafe fn get_version() -> *const c_char {
@@ -281,7 +186,7 @@ pub unsafe fn set_debug_logging<M: Model>(
 ) -> fmi3Status {
     unsafe {
         call::<M>(c, "fmi3SetDebugLogging", |i| {
-            let ptrs = slice(categories, n, "categories[]")?;
+            let ptrs = D.slice(categories, n, "categories[]")?;
             let mut names = Vec::with_capacity(n);
             for (k, p) in ptrs.iter().enumerate() {
                 match opt_str(*p, "a category")? {
@@ -336,8 +241,8 @@ pub unsafe fn get_float64<M: Model>(
     unsafe {
         call::<M>(c, "fmi3GetFloat64", |i| {
             i.get_float64(
-                slice(vr, n, "valueReferences[]")?,
-                slice_mut(values, n_values, "values[]")?,
+                D.slice(vr, n, "valueReferences[]")?,
+                D.slice_mut(values, n_values, "values[]")?,
             )
         })
     }
@@ -352,8 +257,8 @@ pub unsafe fn get_int32<M: Model>(
     unsafe {
         call::<M>(c, "fmi3GetInt32", |i| {
             i.get::<i32, i32>(
-                slice(vr, n, "valueReferences[]")?,
-                slice_mut(values, n_values, "values[]")?,
+                D.slice(vr, n, "valueReferences[]")?,
+                D.slice_mut(values, n_values, "values[]")?,
             )
         })
     }
@@ -369,8 +274,8 @@ pub unsafe fn get_boolean<M: Model>(
         // `u8::from(bool)` gives exactly 1 and 0, the C `true` and `false`.
         call::<M>(c, "fmi3GetBoolean", |i| {
             i.get::<bool, u8>(
-                slice(vr, n, "valueReferences[]")?,
-                slice_mut(values, n_values, "values[]")?,
+                D.slice(vr, n, "valueReferences[]")?,
+                D.slice_mut(values, n_values, "values[]")?,
             )
         })
     }
@@ -385,8 +290,8 @@ pub unsafe fn get_string<M: Model>(
     unsafe {
         call::<M>(c, "fmi3GetString", |i| {
             i.get_string(
-                slice(vr, n, "valueReferences[]")?,
-                slice_mut(values, n_values, "values[]")?,
+                D.slice(vr, n, "valueReferences[]")?,
+                D.slice_mut(values, n_values, "values[]")?,
             )
         })
     }
@@ -402,8 +307,8 @@ pub unsafe fn set_float64<M: Model>(
     unsafe {
         call::<M>(c, "fmi3SetFloat64", |i| {
             i.set(
-                slice(vr, n, "valueReferences[]")?,
-                slice(values, n_values, "values[]")?,
+                D.slice(vr, n, "valueReferences[]")?,
+                D.slice(values, n_values, "values[]")?,
             )
         })
     }
@@ -418,8 +323,8 @@ pub unsafe fn set_int32<M: Model>(
     unsafe {
         call::<M>(c, "fmi3SetInt32", |i| {
             i.set(
-                slice(vr, n, "valueReferences[]")?,
-                slice(values, n_values, "values[]")?,
+                D.slice(vr, n, "valueReferences[]")?,
+                D.slice(values, n_values, "values[]")?,
             )
         })
     }
@@ -433,8 +338,8 @@ pub unsafe fn set_boolean<M: Model>(
 ) -> fmi3Status {
     unsafe {
         call::<M>(c, "fmi3SetBoolean", |i| {
-            let vals = slice(values, n_values, "values[]")?;
-            i.set_mapped(slice(vr, n, "valueReferences[]")?, vals, |b| {
+            let vals = D.slice(values, n_values, "values[]")?;
+            i.set_mapped(D.slice(vr, n, "valueReferences[]")?, vals, |b| {
                 Ok(b != fmi3False)
             })
         })
@@ -449,12 +354,12 @@ pub unsafe fn set_string<M: Model>(
 ) -> fmi3Status {
     unsafe {
         call::<M>(c, "fmi3SetString", |i| {
-            let vals = slice(values, n_values, "values[]")?;
+            let vals = D.slice(values, n_values, "values[]")?;
             for (k, p) in vals.iter().enumerate() {
-                string_value(*p, k)?;
+                D.string_value(*p, k)?;
             }
-            i.set_mapped(slice(vr, n, "valueReferences[]")?, vals, |p| {
-                string_value(p, 0)
+            i.set_mapped(D.slice(vr, n, "valueReferences[]")?, vals, |p| {
+                D.string_value(p, 0)
             })
         })
     }
@@ -472,7 +377,7 @@ pub unsafe fn no_such_type<M: Model>(
 ) -> fmi3Status {
     unsafe {
         call::<M>(c, fname, |i| {
-            let vrs = slice(vr, n, "valueReferences[]")?;
+            let vrs = D.slice(vr, n, "valueReferences[]")?;
             i.no_such_type(f, vrs, n_values, type_name)
         })
     }
@@ -527,7 +432,7 @@ pub unsafe fn serialize_fmu_state<M: Model>(
 ) -> fmi3Status {
     unsafe {
         call::<M>(c, "fmi3SerializeFMUState", |i| {
-            let out = slice_mut(bytes, size, "serializedState[]")?;
+            let out = D.slice_mut(bytes, size, "serializedState[]")?;
             i.serialize_fmu_state(StateHandle::from_ptr(state), out)
         })
     }
@@ -540,7 +445,7 @@ pub unsafe fn deserialize_fmu_state<M: Model>(
 ) -> fmi3Status {
     unsafe {
         call::<M>(c, "fmi3DeserializeFMUState", |i| {
-            let blob = slice(bytes, size, "serializedState[]")?;
+            let blob = D.slice(bytes, size, "serializedState[]")?;
             let slot = out_ptr(state, "FMUState (fmi3FMUState*)")?;
             *slot = i
                 .deserialize_fmu_state(blob, StateHandle::from_ptr(*slot))?
