@@ -1,6 +1,6 @@
 //! `modelDescription.xml` (FMI 2.0.4 §2.2) and the GUID, both generated from
 //! the variable table and the start values of a default model.
-use crate::variables::{validate, Causality, Dependencies, Initial, Value, Variable};
+use crate::variables::{validate, Causality, Dependencies, Initial, Unit, Value, Variable};
 use crate::{default_model, logging::STANDARD_CATEGORIES, variables::format_real, xml_bool, Model};
 use quick_xml::events::{BytesDecl, Event};
 use quick_xml::Writer;
@@ -101,58 +101,8 @@ fn write_description<M: Model>(defaults: &M) -> io::Result<String> {
                 .with_attribute(("canSerializeFMUstate", xml_bool(caps.serialize_fmu_state)))
                 .with_attribute(("providesDirectionalDerivative", "false"))
                 .write_empty()?;
-            w.create_element("UnitDefinitions")
-                .write_inner_content(|w| {
-                    for u in info.units {
-                        w.create_element("Unit")
-                            .with_attribute(("name", u.name))
-                            .write_inner_content(|w| {
-                                let b = &u.base;
-                                let exps: Vec<(&str, String)> = [
-                                    ("kg", b.kg),
-                                    ("m", b.m),
-                                    ("s", b.s),
-                                    ("A", b.a),
-                                    ("K", b.k),
-                                    ("mol", b.mol),
-                                    ("cd", b.cd),
-                                    ("rad", b.rad),
-                                ]
-                                .into_iter()
-                                .filter(|(_, e)| *e != 0)
-                                .map(|(n, e)| (n, e.to_string()))
-                                .collect();
-                                let mut el = w.create_element("BaseUnit");
-                                for (n, e) in &exps {
-                                    el = el.with_attribute((*n, e.as_str()));
-                                }
-                                el.write_empty()?;
-                                for d in u.display {
-                                    let f = format_real(d.factor);
-                                    let mut el = w
-                                        .create_element("DisplayUnit")
-                                        .with_attribute(("name", d.name))
-                                        .with_attribute(("factor", f.as_str()));
-                                    let off = format_real(d.offset);
-                                    if d.offset != 0.0 {
-                                        el = el.with_attribute(("offset", off.as_str()));
-                                    }
-                                    el.write_empty()?;
-                                }
-                                Ok(())
-                            })?;
-                    }
-                    Ok(())
-                })?;
-            w.create_element("LogCategories").write_inner_content(|w| {
-                for (name, desc) in STANDARD_CATEGORIES.iter().chain(info.log_categories) {
-                    w.create_element("Category")
-                        .with_attribute(("name", *name))
-                        .with_attribute(("description", *desc))
-                        .write_empty()?;
-                }
-                Ok(())
-            })?;
+            write_unit_definitions(w, info.units)?;
+            write_log_categories(w, info.log_categories, "fmi2")?;
             let e = &info.default_experiment;
             let (t0, t1, h) = (
                 format_real(e.start_time),
@@ -192,20 +142,11 @@ fn write_description<M: Model>(defaults: &M) -> io::Result<String> {
                                 let mut el = w
                                     .create_element("Unknown")
                                     .with_attribute(("index", idx.as_str()));
-                                let deps = match v.dependencies {
-                                    Dependencies::All => None,
-                                    Dependencies::None => Some(String::new()),
-                                    Dependencies::On(vrs) => Some(
-                                        vrs.iter()
-                                            .map(|vr| {
-                                                index_of(*vr)
-                                                    .map(|i| i.to_string())
-                                                    .unwrap_or_else(|| "?".into())
-                                            })
-                                            .collect::<Vec<_>>()
-                                            .join(" "),
-                                    ),
-                                };
+                                let deps = dependency_list(v, |vr| {
+                                    index_of(vr)
+                                        .map(|i| i.to_string())
+                                        .unwrap_or_else(|| "?".into())
+                                });
                                 if let Some(d) = &deps {
                                     el = el.with_attribute(("dependencies", d.as_str()));
                                 }
@@ -220,14 +161,7 @@ fn write_description<M: Model>(defaults: &M) -> io::Result<String> {
                     let initial: Vec<usize> = vars
                         .iter()
                         .enumerate()
-                        .filter(|(_, v)| {
-                            (v.causality == Causality::Output
-                                && matches!(
-                                    v.effective_initial(),
-                                    Some(Initial::Approx | Initial::Calculated)
-                                ))
-                                || v.causality == Causality::CalculatedParameter
-                        })
+                        .filter(|(_, v)| is_initial_unknown(v))
                         .map(|(i, _)| i + 1)
                         .collect();
                     if !initial.is_empty() {
@@ -272,7 +206,6 @@ fn write_variable<M, W: io::Write>(
     }
     el.write_inner_content(|w| {
         let start = v.has_start().then(|| v.read(defaults).to_xml());
-        let (min, max) = (v.min.map(format_real), v.max.map(format_real));
         let mut t = w.create_element(v.var_type().as_str());
         if let Some(u) = v.unit {
             t = t.with_attribute(("unit", u));
@@ -280,15 +213,11 @@ fn write_variable<M, W: io::Write>(
         if let Some(d) = v.display_unit {
             t = t.with_attribute(("displayUnit", d));
         }
-        let int = matches!(v.access, crate::Access::Integer { .. });
-        let (min_i, max_i) = (
-            v.min.map(|x| (x as i64).to_string()),
-            v.max.map(|x| (x as i64).to_string()),
-        );
-        if let Some(m) = if int { &min_i } else { &min } {
+        let (min, max) = bounds(v);
+        if let Some(m) = &min {
             t = t.with_attribute(("min", m.as_str()));
         }
-        if let Some(m) = if int { &max_i } else { &max } {
+        if let Some(m) = &max {
             t = t.with_attribute(("max", m.as_str()));
         }
         if let Some(s) = &start {
@@ -298,4 +227,121 @@ fn write_variable<M, W: io::Write>(
         Ok(())
     })?;
     Ok(())
+}
+
+// The pieces of the model description that FMI 2.0 and FMI 3.0 write the
+// same way; `fmi3::xml` writes its file with these and its own element
+// vocabulary around them.
+
+/// `<UnitDefinitions>` (FMI 2.0.4 §2.2.2, FMI 3.0 §2.4.3, the same element):
+/// each unit with the SI exponents that are not zero and its display units.
+pub fn write_unit_definitions<W: io::Write>(w: &mut Writer<W>, units: &[Unit]) -> io::Result<()> {
+    w.create_element("UnitDefinitions")
+        .write_inner_content(|w| {
+            for u in units {
+                w.create_element("Unit")
+                    .with_attribute(("name", u.name))
+                    .write_inner_content(|w| {
+                        let b = &u.base;
+                        let exps: Vec<(&str, String)> = [
+                            ("kg", b.kg),
+                            ("m", b.m),
+                            ("s", b.s),
+                            ("A", b.a),
+                            ("K", b.k),
+                            ("mol", b.mol),
+                            ("cd", b.cd),
+                            ("rad", b.rad),
+                        ]
+                        .into_iter()
+                        .filter(|(_, e)| *e != 0)
+                        .map(|(n, e)| (n, e.to_string()))
+                        .collect();
+                        let mut el = w.create_element("BaseUnit");
+                        for (n, e) in &exps {
+                            el = el.with_attribute((*n, e.as_str()));
+                        }
+                        el.write_empty()?;
+                        for d in u.display {
+                            let f = format_real(d.factor);
+                            let mut el = w
+                                .create_element("DisplayUnit")
+                                .with_attribute(("name", d.name))
+                                .with_attribute(("factor", f.as_str()));
+                            let off = format_real(d.offset);
+                            if d.offset != 0.0 {
+                                el = el.with_attribute(("offset", off.as_str()));
+                            }
+                            el.write_empty()?;
+                        }
+                        Ok(())
+                    })?;
+            }
+            Ok(())
+        })?;
+    Ok(())
+}
+
+/// `<LogCategories>`: the standard categories and the model's. The standard
+/// ones describe the statuses in FMI 2.0 words (`fmi2Warning`); `prefix`
+/// is the standard's (`fmi2`, `fmi3`).
+pub fn write_log_categories<W: io::Write>(
+    w: &mut Writer<W>,
+    model_categories: &[(&str, &str)],
+    prefix: &str,
+) -> io::Result<()> {
+    w.create_element("LogCategories").write_inner_content(|w| {
+        for (name, desc) in STANDARD_CATEGORIES.iter().chain(model_categories) {
+            let desc = desc.replace("fmi2", prefix);
+            w.create_element("Category")
+                .with_attribute(("name", *name))
+                .with_attribute(("description", desc.as_str()))
+                .write_empty()?;
+        }
+        Ok(())
+    })?;
+    Ok(())
+}
+
+/// The `dependencies` attribute of an output: `None` for "depends on all"
+/// (no attribute), the empty list for none, otherwise the known variables
+/// each as `name_of` writes it (an index in FMI 2.0, a value reference in
+/// FMI 3.0).
+pub fn dependency_list<M>(v: &Variable<M>, name_of: impl Fn(u32) -> String) -> Option<String> {
+    match v.dependencies {
+        Dependencies::All => None,
+        Dependencies::None => Some(String::new()),
+        Dependencies::On(vrs) => Some(
+            vrs.iter()
+                .map(|vr| name_of(*vr))
+                .collect::<Vec<_>>()
+                .join(" "),
+        ),
+    }
+}
+
+/// Whether a variable is an initial unknown (FMI 2.0.4 §2.2.8, FMI 3.0
+/// §2.4.8): an output with initial approx or calculated, or a calculated
+/// parameter. No dependency list is given for them, which states the
+/// conservative "depends on all knowns".
+pub fn is_initial_unknown<M>(v: &Variable<M>) -> bool {
+    (v.causality == Causality::Output
+        && matches!(
+            v.effective_initial(),
+            Some(Initial::Approx | Initial::Calculated)
+        ))
+        || v.causality == Causality::CalculatedParameter
+}
+
+/// The `min` and `max` attributes: whole numbers for an Integer variable,
+/// the shortest exact decimal otherwise.
+pub fn bounds<M>(v: &Variable<M>) -> (Option<String>, Option<String>) {
+    if matches!(v.access, crate::Access::Integer { .. }) {
+        (
+            v.min.map(|x| (x as i64).to_string()),
+            v.max.map(|x| (x as i64).to_string()),
+        )
+    } else {
+        (v.min.map(format_real), v.max.map(format_real))
+    }
 }

@@ -14,8 +14,8 @@
 //!   intermediate update, no early return, no derivatives.
 use fmi2::xml_bool;
 use crate::instance::token;
-use fmi2::variables::{validate, Access, Causality, Dependencies, Initial, Value, Variable};
-use fmi2::{default_model, logging::STANDARD_CATEGORIES, variables::format_real, Model};
+use fmi2::variables::{validate, Causality, Value, Variable};
+use fmi2::{default_model, variables::format_real, Model};
 use quick_xml::events::{BytesDecl, Event};
 use quick_xml::Writer;
 use std::io;
@@ -95,60 +95,9 @@ fn write_description<M: Model>(defaults: &M) -> io::Result<String> {
                 .with_attribute(("hasEventMode", "false"))
                 .with_attribute(("providesEvaluateDiscreteStates", "false"))
                 .write_empty()?;
-            w.create_element("UnitDefinitions")
-                .write_inner_content(|w| {
-                    for u in info.units {
-                        w.create_element("Unit")
-                            .with_attribute(("name", u.name))
-                            .write_inner_content(|w| {
-                                let b = &u.base;
-                                let exps: Vec<(&str, String)> = [
-                                    ("kg", b.kg),
-                                    ("m", b.m),
-                                    ("s", b.s),
-                                    ("A", b.a),
-                                    ("K", b.k),
-                                    ("mol", b.mol),
-                                    ("cd", b.cd),
-                                    ("rad", b.rad),
-                                ]
-                                .into_iter()
-                                .filter(|(_, e)| *e != 0)
-                                .map(|(n, e)| (n, e.to_string()))
-                                .collect();
-                                let mut el = w.create_element("BaseUnit");
-                                for (n, e) in &exps {
-                                    el = el.with_attribute((*n, e.as_str()));
-                                }
-                                el.write_empty()?;
-                                for d in u.display {
-                                    let f = format_real(d.factor);
-                                    let off = format_real(d.offset);
-                                    let mut el = w
-                                        .create_element("DisplayUnit")
-                                        .with_attribute(("name", d.name))
-                                        .with_attribute(("factor", f.as_str()));
-                                    if d.offset != 0.0 {
-                                        el = el.with_attribute(("offset", off.as_str()));
-                                    }
-                                    el.write_empty()?;
-                                }
-                                Ok(())
-                            })?;
-                    }
-                    Ok(())
-                })?;
-            w.create_element("LogCategories").write_inner_content(|w| {
-                for (name, desc) in STANDARD_CATEGORIES.iter().chain(info.log_categories) {
-                    // The standard descriptions name the FMI 2.0 statuses.
-                    let desc = desc.replace("fmi2", "fmi3");
-                    w.create_element("Category")
-                        .with_attribute(("name", *name))
-                        .with_attribute(("description", desc.as_str()))
-                        .write_empty()?;
-                }
-                Ok(())
-            })?;
+            fmi2::xml::write_unit_definitions(w, info.units)?;
+            // The standard descriptions name the FMI 2.0 statuses.
+            fmi2::xml::write_log_categories(w, info.log_categories, "fmi3")?;
             let e = &info.default_experiment;
             let (t0, t1, h) = (
                 format_real(e.start_time),
@@ -187,16 +136,7 @@ fn write_description<M: Model>(defaults: &M) -> io::Result<String> {
                         let mut el = w
                             .create_element("Output")
                             .with_attribute(("valueReference", vr.as_str()));
-                        let deps = match v.dependencies {
-                            Dependencies::All => None,
-                            Dependencies::None => Some(String::new()),
-                            Dependencies::On(vrs) => Some(
-                                vrs.iter()
-                                    .map(|vr| vr.to_string())
-                                    .collect::<Vec<_>>()
-                                    .join(" "),
-                            ),
-                        };
+                        let deps = fmi2::xml::dependency_list(v, |vr| vr.to_string());
                         if let Some(d) = &deps {
                             el = el.with_attribute(("dependencies", d.as_str()));
                         }
@@ -205,14 +145,7 @@ fn write_description<M: Model>(defaults: &M) -> io::Result<String> {
                     // Initial unknowns (§2.4.8): outputs with initial approx or
                     // calculated and calculated parameters, with no dependency
                     // list, i.e. "depends on all knowns", as in the FMI 2.0 file.
-                    for v in vars.iter().filter(|v| {
-                        (v.causality == Causality::Output
-                            && matches!(
-                                v.effective_initial(),
-                                Some(Initial::Approx | Initial::Calculated)
-                            ))
-                            || v.causality == Causality::CalculatedParameter
-                    }) {
+                    for v in vars.iter().filter(|v| fmi2::xml::is_initial_unknown(v)) {
                         let vr = v.vr.to_string();
                         w.create_element("InitialUnknown")
                             .with_attribute(("valueReference", vr.as_str()))
@@ -252,15 +185,7 @@ fn write_variable<M, W: io::Write>(
     if let Some(d) = v.display_unit {
         el = el.with_attribute(("displayUnit", d));
     }
-    let int = matches!(v.access, Access::Integer { .. });
-    let (min, max) = if int {
-        (
-            v.min.map(|x| (x as i64).to_string()),
-            v.max.map(|x| (x as i64).to_string()),
-        )
-    } else {
-        (v.min.map(format_real), v.max.map(format_real))
-    };
+    let (min, max) = fmi2::xml::bounds(v);
     if let Some(m) = &min {
         el = el.with_attribute(("min", m.as_str()));
     }
