@@ -19,10 +19,7 @@ use uuid::Uuid;
 /// not made by this layer (or was freed) and is refused.
 const INSTANCE_MAGIC: u64 = 0x464d_4932_494e_5354; // "FMI2INST"
 
-/// Relative tolerance when comparing `currentCommunicationPoint` with the
-/// instance time: far above the rounding of an importer that sums its steps
-/// naively, far below any step size anyone uses.
-pub const TIME_REL_TOL: f64 = 1e-10;
+pub use crate::run::TIME_REL_TOL;
 
 /// One FMU instance. `repr(C)` keeps `magic` first for every `M`.
 #[repr(C)]
@@ -372,22 +369,6 @@ impl<M: Model> Instance<M> {
         }
     }
 
-    fn with_log<T>(
-        &mut self,
-        f: impl FnOnce(&mut M, &Log) -> Fmi2Result<T>,
-    ) -> Fmi2Result<(T, Fmi2Res)> {
-        let log = Log::new(&self.logger);
-        let t = f(&mut self.run.model, &log)?;
-        Ok((
-            t,
-            if log.warned() {
-                Fmi2Res::Warning
-            } else {
-                Fmi2Res::Ok
-            },
-        ))
-    }
-
     /// `fmi2SetDebugLogging`.
     pub fn set_debug_logging(&mut self, on: bool, categories: &[&str]) -> Fmi2Result {
         self.check(Function::SetDebugLogging)?;
@@ -398,21 +379,7 @@ impl<M: Model> Instance<M> {
     /// `fmi2SetupExperiment` (the tolerance is not used: fixed-step model).
     pub fn setup_experiment(&mut self, start: f64, stop: Option<f64>) -> Fmi2Result {
         self.check(Function::SetupExperiment)?;
-        if !start.is_finite() {
-            return Err(Fmi2Error::error(format!(
-                "startTime = {start} s is not a finite number"
-            )));
-        }
-        if let Some(stop) = stop {
-            if !(stop >= start) {
-                return Err(Fmi2Error::error(format!(
-                    "stopTime = {stop} s is before startTime = {start} s"
-                )));
-            }
-        }
-        self.run.start_time = start;
-        self.run.stop_time = stop;
-        self.run.time = SimTime::new(start);
+        self.run.set_experiment(start, stop)?;
         Ok(Fmi2Res::Ok)
     }
 
@@ -428,7 +395,7 @@ impl<M: Model> Instance<M> {
     pub fn exit_initialization_mode(&mut self) -> Fmi2Result {
         self.check(Function::ExitInitializationMode)?;
         let t0 = self.run.start_time;
-        let ((), res) = self.with_log(|m, log| m.exit_initialization(t0, log))?;
+        let ((), res) = self.run.logged(&self.logger, |m, log| m.exit_initialization(t0, log))?;
         self.run.state = State::StepComplete;
         Ok(res)
     }
@@ -436,7 +403,7 @@ impl<M: Model> Instance<M> {
     /// `fmi2Terminate`.
     pub fn terminate(&mut self) -> Fmi2Result {
         self.check(Function::Terminate)?;
-        let ((), res) = self.with_log(|m, log| m.terminate(log))?;
+        let ((), res) = self.run.logged(&self.logger, |m, log| m.terminate(log))?;
         self.run.state = State::Terminated;
         Ok(res)
     }
@@ -444,11 +411,7 @@ impl<M: Model> Instance<M> {
     /// `fmi2Reset`: back to Instantiated with the start values (resources are read again).
     pub fn reset(&mut self) -> Fmi2Result {
         self.check(Function::Reset)?;
-        self.run.model = M::instantiate(&self.ctx).map_err(Fmi2Error::Error)?;
-        self.run.time = SimTime::new(0.0);
-        self.run.start_time = 0.0;
-        self.run.stop_time = None;
-        self.run.state = State::Instantiated;
+        self.run.reset(&self.ctx, State::Instantiated)?;
         Ok(Fmi2Res::Ok)
     }
 
@@ -541,64 +504,16 @@ impl<M: Model> Instance<M> {
             }
             Ok(())
         };
-        if self.run.state == State::StepComplete && any_parameter {
-            let mut copy = self.run.model.clone();
-            apply(&self.index, &mut copy)?;
-            let log = Log::new(&self.logger);
-            copy.parameters_changed(&log)?;
-            let res = if log.warned() {
-                Fmi2Res::Warning
-            } else {
-                Fmi2Res::Ok
-            };
-            self.run.model = copy;
-            Ok(res)
-        } else {
-            apply(&self.index, &mut self.run.model)?;
-            Ok(Fmi2Res::Ok)
-        }
+        let through_copy = self.run.state == State::StepComplete && any_parameter;
+        let index = &self.index;
+        self.run
+            .apply_checked(through_copy, &self.logger, |model| apply(index, model))
     }
 
     /// `fmi2DoStep`.
     pub fn do_step(&mut self, tc: f64, h: f64) -> Fmi2Result {
         self.check(Function::DoStep)?;
-        // Two comparisons (NaN fails both): `is_finite` here cost 13 more
-        // instructions per step under callgrind.
-        if !(h > 0.0 && h < f64::INFINITY) {
-            return Err(Fmi2Error::error(format!(
-                "communicationStepSize = {h} s must be a positive finite number"
-            )));
-        }
-        let t = self.run.time.get();
-        let tol = TIME_REL_TOL * t.abs().max(h);
-        if !((tc - t).abs() <= tol) {
-            return Err(Fmi2Error::error(format!(
-                "currentCommunicationPoint = {tc} s does not match the FMU's time {t} s (difference {} s)",
-                tc - t
-            )));
-        }
-        let mut end = self.run.time;
-        end.add(h);
-        if let Some(stop) = self.run.stop_time {
-            if end.get() > stop + TIME_REL_TOL * stop.abs().max(h) {
-                return Err(Fmi2Error::error(format!(
-                    "a step of {h} s from {t} s would end at {} s, past stopTime = {stop} s",
-                    end.get()
-                )));
-            }
-        }
-        let t_end = end.get();
-        match self.with_log(|m, log| m.do_step(t_end, h, log)) {
-            Ok(((), res)) => {
-                self.run.time = end;
-                Ok(res)
-            }
-            Err(e @ Fmi2Error::Discard(_)) => {
-                self.run.state = State::StepFailed;
-                Err(e)
-            }
-            Err(e) => Err(e),
-        }
+        self.run.step(tc, h, &self.logger, State::StepFailed)
     }
 
     /// `fmi2GetRealStatus(fmi2LastSuccessfulTime)`.

@@ -76,6 +76,7 @@ pub mod ffi;
 pub mod fmu_state;
 pub mod instance;
 pub mod logging;
+pub mod run;
 pub mod serialize;
 pub mod shims;
 pub mod state;

@@ -13,13 +13,13 @@ use crate::state::{is_allowed, Function, State};
 use crate::types::{fmi3InstanceEnvironment, fmi3LogMessageCallback, fmi3Status};
 use fmi2::clock::SimTime;
 use fmi2::ffi::CallTarget;
-use fmi2::instance::{resource_dir_from_uri, GetValue, SetValue, VrIndex, TIME_REL_TOL};
+use fmi2::instance::{resource_dir_from_uri, GetValue, SetValue, VrIndex};
 use fmi2::logging::{
     c_string, LogFilter, LogSink, LOG_STATUS_ERROR, LOG_STATUS_FATAL, LOG_STATUS_WARNING,
 };
 use fmi2::types::fmi2Status;
 use fmi2::variables::{Access, Causality, VarType, Variable};
-use fmi2::{Fmi2Error, Fmi2Res, Fmi2Result, InstantiateContext, Log, Model};
+use fmi2::{Fmi2Error, Fmi2Res, Fmi2Result, InstantiateContext, Model};
 use fmi2::fmu_state::{FmuStates, Snapshot, StateFunctions, StateNames, StateRegistry};
 use std::ffi::CString;
 use std::path::PathBuf;
@@ -312,22 +312,6 @@ impl<M: Model> Instance<M> {
         }
     }
 
-    fn with_log<T>(
-        &mut self,
-        f: impl FnOnce(&mut M, &Log) -> Fmi2Result<T>,
-    ) -> Fmi2Result<(T, Fmi2Res)> {
-        let log = Log::with_sink(&self.logger);
-        let t = f(&mut self.run.model, &log)?;
-        Ok((
-            t,
-            if log.warned() {
-                Fmi2Res::Warning
-            } else {
-                Fmi2Res::Ok
-            },
-        ))
-    }
-
     /// `fmi3SetDebugLogging`.
     pub fn set_debug_logging(&mut self, on: bool, categories: &[&str]) -> Fmi2Result {
         self.check(Function::SetDebugLogging)?;
@@ -340,21 +324,7 @@ impl<M: Model> Instance<M> {
     /// models run at a fixed internal period.
     pub fn enter_initialization_mode(&mut self, start: f64, stop: Option<f64>) -> Fmi2Result {
         self.check(Function::EnterInitializationMode)?;
-        if !start.is_finite() {
-            return Err(Fmi2Error::error(format!(
-                "startTime = {start} s is not a finite number"
-            )));
-        }
-        if let Some(stop) = stop {
-            if !(stop >= start) {
-                return Err(Fmi2Error::error(format!(
-                    "stopTime = {stop} s is before startTime = {start} s"
-                )));
-            }
-        }
-        self.run.start_time = start;
-        self.run.stop_time = stop;
-        self.run.time = SimTime::new(start);
+        self.run.set_experiment(start, stop)?;
         self.run.state = State::InitializationMode;
         Ok(Fmi2Res::Ok)
     }
@@ -364,7 +334,7 @@ impl<M: Model> Instance<M> {
     pub fn exit_initialization_mode(&mut self) -> Fmi2Result {
         self.check(Function::ExitInitializationMode)?;
         let t0 = self.run.start_time;
-        let ((), res) = self.with_log(|m, log| m.exit_initialization(t0, log))?;
+        let ((), res) = self.run.logged(&self.logger, |m, log| m.exit_initialization(t0, log))?;
         self.run.state = State::StepMode;
         Ok(res)
     }
@@ -372,7 +342,7 @@ impl<M: Model> Instance<M> {
     /// `fmi3Terminate`.
     pub fn terminate(&mut self) -> Fmi2Result {
         self.check(Function::Terminate)?;
-        let ((), res) = self.with_log(|m, log| m.terminate(log))?;
+        let ((), res) = self.run.logged(&self.logger, |m, log| m.terminate(log))?;
         self.run.state = State::Terminated;
         Ok(res)
     }
@@ -380,11 +350,7 @@ impl<M: Model> Instance<M> {
     /// `fmi3Reset`: back to Instantiated with the start values.
     pub fn reset(&mut self) -> Fmi2Result {
         self.check(Function::Reset)?;
-        self.run.model = M::instantiate(&self.ctx).map_err(Fmi2Error::Error)?;
-        self.run.time = SimTime::new(0.0);
-        self.run.start_time = 0.0;
-        self.run.stop_time = None;
-        self.run.state = State::Instantiated;
+        self.run.reset(&self.ctx, State::Instantiated)?;
         Ok(Fmi2Res::Ok)
     }
 
@@ -518,22 +484,10 @@ impl<M: Model> Instance<M> {
             }
             Ok(())
         };
-        if self.run.state == State::StepMode && any_parameter {
-            let mut copy = self.run.model.clone();
-            apply(&self.index, &mut copy)?;
-            let log = Log::with_sink(&self.logger);
-            copy.parameters_changed(&log)?;
-            let res = if log.warned() {
-                Fmi2Res::Warning
-            } else {
-                Fmi2Res::Ok
-            };
-            self.run.model = copy;
-            Ok(res)
-        } else {
-            apply(&self.index, &mut self.run.model)?;
-            Ok(Fmi2Res::Ok)
-        }
+        let through_copy = self.run.state == State::StepMode && any_parameter;
+        let index = &self.index;
+        self.run
+            .apply_checked(through_copy, &self.logger, |model| apply(index, model))
     }
 
     /// Setters whose values arrive as the Rust type.
@@ -545,41 +499,8 @@ impl<M: Model> Instance<M> {
     /// event handling, never terminates the simulation and never returns early.
     pub fn do_step(&mut self, tc: f64, h: f64) -> Fmi2Result<(f64, Fmi2Res)> {
         self.check(Function::DoStep)?;
-        if !(h > 0.0 && h < f64::INFINITY) {
-            return Err(Fmi2Error::error(format!(
-                "communicationStepSize = {h} s must be a positive finite number"
-            )));
-        }
-        let t = self.run.time.get();
-        let tol = TIME_REL_TOL * t.abs().max(h);
-        if !((tc - t).abs() <= tol) {
-            return Err(Fmi2Error::error(format!(
-                "currentCommunicationPoint = {tc} s does not match the FMU's time {t} s (difference {} s)",
-                tc - t
-            )));
-        }
-        let mut end = self.run.time;
-        end.add(h);
-        if let Some(stop) = self.run.stop_time {
-            if end.get() > stop + TIME_REL_TOL * stop.abs().max(h) {
-                return Err(Fmi2Error::error(format!(
-                    "a step of {h} s from {t} s would end at {} s, past stopTime = {stop} s",
-                    end.get()
-                )));
-            }
-        }
-        let t_end = end.get();
-        match self.with_log(|m, log| m.do_step(t_end, h, log)) {
-            Ok(((), res)) => {
-                self.run.time = end;
-                Ok((t_end, res))
-            }
-            Err(e @ Fmi2Error::Discard(_)) => {
-                self.run.state = State::StepDiscarded;
-                Err(e)
-            }
-            Err(e) => Err(e),
-        }
+        let res = self.run.step(tc, h, &self.logger, State::StepDiscarded)?;
+        Ok((self.run.time.get(), res))
     }
 
     /// Refuses a capability this layer does not have, saying why (after the
