@@ -213,3 +213,155 @@ pub unsafe fn opt_str<'a>(s: *const c_char, what: &str) -> Fmi2Result<Option<&'a
         .map(Some)
         .map_err(|_| Fmi2Error::error(format!("{what} is not valid UTF-8")))
 }
+
+impl Dialect {
+    /// The `categories` array of `SetDebugLogging` as text; a NULL entry is
+    /// an error naming its position.
+    ///
+    /// # Safety
+    /// As [`Dialect::slice`], and each non-NULL entry as [`opt_str`].
+    pub unsafe fn categories<'a>(
+        &self,
+        p: *const *const c_char,
+        n: usize,
+    ) -> Fmi2Result<Vec<&'a str>> {
+        // SAFETY: the caller's contract.
+        let ptrs = unsafe { self.slice(p, n, "categories[]") }?;
+        let mut names = Vec::with_capacity(n);
+        for (k, p) in ptrs.iter().enumerate() {
+            // SAFETY: the caller's contract.
+            match unsafe { opt_str(*p, "a category") }? {
+                Some(s) => names.push(s),
+                None => return Err(Fmi2Error::error(format!("categories[{k}] is NULL"))),
+            }
+        }
+        Ok(names)
+    }
+}
+
+/// The C names of one standard's FMU-state functions, and how its messages
+/// name the state pointer (`FMUstate (fmi2FMUstate*)`).
+pub struct StateShims {
+    pub get: &'static str,
+    pub set: &'static str,
+    pub free: &'static str,
+    pub size: &'static str,
+    pub serialize: &'static str,
+    pub deserialize: &'static str,
+    pub pointer: &'static str,
+}
+
+/// The shims of the six FMU-state functions, for both standards: the
+/// importer's pointers become [`StateHandle`]s (nothing is read through
+/// them) and the calls of [`FmuStates`] run under [`call`].
+///
+/// # Safety
+/// For every function: `c` as [`instance`]; each pointer argument NULL or
+/// valid as the standard says (`state` a writable slot, `bytes` `size`
+/// bytes, `size` a writable `size_t`).
+pub mod fmu_states {
+    // The contract is the module's, above.
+    #![allow(clippy::missing_safety_doc)]
+    use super::{call, out_ptr, CallTarget, Dialect, StateShims};
+    use crate::fmu_state::{FmuStates, StateHandle};
+    use crate::status::Fmi2Res;
+    use libc::c_void;
+    use std::ptr;
+
+    pub unsafe fn get<I: CallTarget + FmuStates>(
+        c: *mut c_void,
+        state: *mut *mut c_void,
+        n: &'static StateShims,
+    ) -> I::Status {
+        // SAFETY: the caller's contract.
+        unsafe {
+            call::<I>(c, n.get, |i| {
+                let slot = out_ptr(state, n.pointer)?;
+                *slot = i.get_fmu_state(StateHandle::from_ptr(*slot))?.as_ptr();
+                Ok(Fmi2Res::Ok)
+            })
+        }
+    }
+
+    pub unsafe fn set<I: CallTarget + FmuStates>(
+        c: *mut c_void,
+        state: *mut c_void,
+        n: &'static StateShims,
+    ) -> I::Status {
+        // SAFETY: the caller's contract.
+        unsafe { call::<I>(c, n.set, |i| i.set_fmu_state(StateHandle::from_ptr(state))) }
+    }
+
+    /// A NULL slot is a no-op; a freed state's slot is set to NULL.
+    pub unsafe fn free<I: CallTarget + FmuStates>(
+        c: *mut c_void,
+        state: *mut *mut c_void,
+        n: &'static StateShims,
+    ) -> I::Status {
+        // SAFETY: the caller's contract.
+        unsafe {
+            call::<I>(c, n.free, |i| {
+                let Some(slot) = state.as_mut() else {
+                    return Ok(Fmi2Res::Ok);
+                };
+                let r = i.free_fmu_state(StateHandle::from_ptr(*slot))?;
+                *slot = ptr::null_mut();
+                Ok(r)
+            })
+        }
+    }
+
+    pub unsafe fn size<I: CallTarget + FmuStates>(
+        c: *mut c_void,
+        state: *mut c_void,
+        size: *mut libc::size_t,
+        n: &'static StateShims,
+    ) -> I::Status {
+        // SAFETY: the caller's contract.
+        unsafe {
+            call::<I>(c, n.size, |i| {
+                let out = out_ptr(size, "size (size_t*)")?;
+                *out = i.serialized_size(StateHandle::from_ptr(state))?;
+                Ok(Fmi2Res::Ok)
+            })
+        }
+    }
+
+    pub unsafe fn serialize<I: CallTarget + FmuStates>(
+        c: *mut c_void,
+        state: *mut c_void,
+        bytes: *mut u8,
+        size: usize,
+        n: &'static StateShims,
+        d: &'static Dialect,
+    ) -> I::Status {
+        // SAFETY: the caller's contract.
+        unsafe {
+            call::<I>(c, n.serialize, |i| {
+                let out = d.slice_mut(bytes, size, "serializedState[]")?;
+                i.serialize_fmu_state(StateHandle::from_ptr(state), out)
+            })
+        }
+    }
+
+    pub unsafe fn deserialize<I: CallTarget + FmuStates>(
+        c: *mut c_void,
+        bytes: *const u8,
+        size: usize,
+        state: *mut *mut c_void,
+        n: &'static StateShims,
+        d: &'static Dialect,
+    ) -> I::Status {
+        // SAFETY: the caller's contract.
+        unsafe {
+            call::<I>(c, n.deserialize, |i| {
+                let blob = d.slice(bytes, size, "serializedState[]")?;
+                let slot = out_ptr(state, n.pointer)?;
+                *slot = i
+                    .deserialize_fmu_state(blob, StateHandle::from_ptr(*slot))?
+                    .as_ptr();
+                Ok(Fmi2Res::Ok)
+            })
+        }
+    }
+}

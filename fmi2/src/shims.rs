@@ -26,9 +26,8 @@
 //! travels as a checked `StateHandle` (`fmi2::fmu_state`).
 #![allow(clippy::missing_safety_doc)]
 
-use crate::fmu_state::{FmuStates, StateHandle};
 use crate::instance::Instance;
-use crate::ffi::{self, opt_str, out_ptr, panic_text, Dialect};
+use crate::ffi::{self, opt_str, out_ptr, panic_text, Dialect, StateShims};
 use crate::state::Function;
 use crate::status::{Fmi2Error, Fmi2Res, Fmi2Result};
 use crate::types::*;
@@ -147,14 +146,7 @@ pub unsafe fn set_debug_logging<M: Model>(
 ) -> fmi2Status {
     unsafe {
         call::<M>(c, "fmi2SetDebugLogging", |i| {
-            let ptrs = D.slice(categories, n, "categories[]")?;
-            let mut names = Vec::with_capacity(n);
-            for (k, p) in ptrs.iter().enumerate() {
-                match opt_str(*p, "a category")? {
-                    Some(s) => names.push(s),
-                    None => return Err(Fmi2Error::error(format!("categories[{k}] is NULL"))),
-                }
-            }
+            let names = D.categories(categories, n)?;
             i.set_debug_logging(logging_on != fmi2False, &names)
         })
     }
@@ -305,46 +297,32 @@ pub unsafe fn set_string<M: Model>(
     }
 }
 
+/// The names of the FMU-state functions, for [`ffi::fmu_states`].
+const STATE_SHIMS: StateShims = StateShims {
+    get: "fmi2GetFMUstate",
+    set: "fmi2SetFMUstate",
+    free: "fmi2FreeFMUstate",
+    size: "fmi2SerializedFMUstateSize",
+    serialize: "fmi2SerializeFMUstate",
+    deserialize: "fmi2DeSerializeFMUstate",
+    pointer: "FMUstate (fmi2FMUstate*)",
+};
+
 pub unsafe fn get_fmu_state<M: Model>(c: fmi2Component, state: *mut fmi2FMUstate) -> fmi2Status {
-    unsafe {
-        call::<M>(c, "fmi2GetFMUstate", |i| {
-            let slot = out_ptr(state, "FMUstate (fmi2FMUstate*)")?;
-            *slot = i.get_fmu_state(StateHandle::from_ptr(*slot))?.as_ptr();
-            Ok(Fmi2Res::Ok)
-        })
-    }
+    unsafe { ffi::fmu_states::get::<Instance<M>>(c, state, &STATE_SHIMS) }
 }
 pub unsafe fn set_fmu_state<M: Model>(c: fmi2Component, state: fmi2FMUstate) -> fmi2Status {
-    unsafe {
-        call::<M>(c, "fmi2SetFMUstate", |i| {
-            i.set_fmu_state(StateHandle::from_ptr(state))
-        })
-    }
+    unsafe { ffi::fmu_states::set::<Instance<M>>(c, state, &STATE_SHIMS) }
 }
 pub unsafe fn free_fmu_state<M: Model>(c: fmi2Component, state: *mut fmi2FMUstate) -> fmi2Status {
-    unsafe {
-        call::<M>(c, "fmi2FreeFMUstate", |i| {
-            let Some(slot) = state.as_mut() else {
-                return Ok(Fmi2Res::Ok);
-            };
-            let r = i.free_fmu_state(StateHandle::from_ptr(*slot))?;
-            *slot = ptr::null_mut();
-            Ok(r)
-        })
-    }
+    unsafe { ffi::fmu_states::free::<Instance<M>>(c, state, &STATE_SHIMS) }
 }
 pub unsafe fn serialized_fmu_state_size<M: Model>(
     c: fmi2Component,
     state: fmi2FMUstate,
     size: *mut size_t,
 ) -> fmi2Status {
-    unsafe {
-        call::<M>(c, "fmi2SerializedFMUstateSize", |i| {
-            let out = out_ptr(size, "size (size_t*)")?;
-            *out = i.serialized_size(StateHandle::from_ptr(state))?;
-            Ok(Fmi2Res::Ok)
-        })
-    }
+    unsafe { ffi::fmu_states::size::<Instance<M>>(c, state, size, &STATE_SHIMS) }
 }
 pub unsafe fn serialize_fmu_state<M: Model>(
     c: fmi2Component,
@@ -352,12 +330,8 @@ pub unsafe fn serialize_fmu_state<M: Model>(
     bytes: *mut fmi2Byte,
     size: size_t,
 ) -> fmi2Status {
-    unsafe {
-        call::<M>(c, "fmi2SerializeFMUstate", |i| {
-            let out = D.slice_mut(bytes as *mut u8, size, "serializedState[]")?;
-            i.serialize_fmu_state(StateHandle::from_ptr(state), out)
-        })
-    }
+    let bytes = bytes as *mut u8;
+    unsafe { ffi::fmu_states::serialize::<Instance<M>>(c, state, bytes, size, &STATE_SHIMS, &D) }
 }
 pub unsafe fn de_serialize_fmu_state<M: Model>(
     c: fmi2Component,
@@ -365,16 +339,8 @@ pub unsafe fn de_serialize_fmu_state<M: Model>(
     size: size_t,
     state: *mut fmi2FMUstate,
 ) -> fmi2Status {
-    unsafe {
-        call::<M>(c, "fmi2DeSerializeFMUstate", |i| {
-            let blob = D.slice(bytes as *const u8, size, "serializedState[]")?;
-            let slot = out_ptr(state, "FMUstate (fmi2FMUstate*)")?;
-            *slot = i
-                .deserialize_fmu_state(blob, StateHandle::from_ptr(*slot))?
-                .as_ptr();
-            Ok(Fmi2Res::Ok)
-        })
-    }
+    let bytes = bytes as *const u8;
+    unsafe { ffi::fmu_states::deserialize::<Instance<M>>(c, bytes, size, state, &STATE_SHIMS, &D) }
 }
 
 pub unsafe fn get_directional_derivative<M: Model>(

@@ -26,9 +26,8 @@
 use crate::instance::{Instance, InstantiateArgs};
 use crate::state::Function;
 use crate::types::*;
-use fmi2::fmu_state::{FmuStates, StateHandle};
-use fmi2::ffi::{self, opt_str, out_ptr, panic_text, Dialect};
-use fmi2::{Fmi2Error, Fmi2Res, Fmi2Result, Model};
+use fmi2::ffi::{self, opt_str, out_ptr, panic_text, Dialect, StateShims};
+use fmi2::{Fmi2Error, Fmi2Result, Model};
 use libc::{c_char, size_t};
 use std::panic::{catch_unwind, AssertUnwindSafe};
 use std::ptr;
@@ -186,14 +185,7 @@ pub unsafe fn set_debug_logging<M: Model>(
 ) -> fmi3Status {
     unsafe {
         call::<M>(c, "fmi3SetDebugLogging", |i| {
-            let ptrs = D.slice(categories, n, "categories[]")?;
-            let mut names = Vec::with_capacity(n);
-            for (k, p) in ptrs.iter().enumerate() {
-                match opt_str(*p, "a category")? {
-                    Some(s) => names.push(s),
-                    None => return Err(Fmi2Error::error(format!("categories[{k}] is NULL"))),
-                }
-            }
+            let names = D.categories(categories, n)?;
             i.set_debug_logging(logging_on != fmi3False, &names)
         })
     }
@@ -383,46 +375,32 @@ pub unsafe fn no_such_type<M: Model>(
     }
 }
 
+/// The names of the FMU-state functions, for [`ffi::fmu_states`].
+const STATE_SHIMS: StateShims = StateShims {
+    get: "fmi3GetFMUState",
+    set: "fmi3SetFMUState",
+    free: "fmi3FreeFMUState",
+    size: "fmi3SerializedFMUStateSize",
+    serialize: "fmi3SerializeFMUState",
+    deserialize: "fmi3DeserializeFMUState",
+    pointer: "FMUState (fmi3FMUState*)",
+};
+
 pub unsafe fn get_fmu_state<M: Model>(c: fmi3Instance, state: *mut fmi3FMUState) -> fmi3Status {
-    unsafe {
-        call::<M>(c, "fmi3GetFMUState", |i| {
-            let slot = out_ptr(state, "FMUState (fmi3FMUState*)")?;
-            *slot = i.get_fmu_state(StateHandle::from_ptr(*slot))?.as_ptr();
-            Ok(Fmi2Res::Ok)
-        })
-    }
+    unsafe { ffi::fmu_states::get::<Instance<M>>(c, state, &STATE_SHIMS) }
 }
 pub unsafe fn set_fmu_state<M: Model>(c: fmi3Instance, state: fmi3FMUState) -> fmi3Status {
-    unsafe {
-        call::<M>(c, "fmi3SetFMUState", |i| {
-            i.set_fmu_state(StateHandle::from_ptr(state))
-        })
-    }
+    unsafe { ffi::fmu_states::set::<Instance<M>>(c, state, &STATE_SHIMS) }
 }
 pub unsafe fn free_fmu_state<M: Model>(c: fmi3Instance, state: *mut fmi3FMUState) -> fmi3Status {
-    unsafe {
-        call::<M>(c, "fmi3FreeFMUState", |i| {
-            let Some(slot) = state.as_mut() else {
-                return Ok(Fmi2Res::Ok);
-            };
-            let r = i.free_fmu_state(StateHandle::from_ptr(*slot))?;
-            *slot = ptr::null_mut();
-            Ok(r)
-        })
-    }
+    unsafe { ffi::fmu_states::free::<Instance<M>>(c, state, &STATE_SHIMS) }
 }
 pub unsafe fn serialized_fmu_state_size<M: Model>(
     c: fmi3Instance,
     state: fmi3FMUState,
     size: *mut size_t,
 ) -> fmi3Status {
-    unsafe {
-        call::<M>(c, "fmi3SerializedFMUStateSize", |i| {
-            let out = out_ptr(size, "size (size_t*)")?;
-            *out = i.serialized_size(StateHandle::from_ptr(state))?;
-            Ok(Fmi2Res::Ok)
-        })
-    }
+    unsafe { ffi::fmu_states::size::<Instance<M>>(c, state, size, &STATE_SHIMS) }
 }
 pub unsafe fn serialize_fmu_state<M: Model>(
     c: fmi3Instance,
@@ -430,12 +408,7 @@ pub unsafe fn serialize_fmu_state<M: Model>(
     bytes: *mut fmi3Byte,
     size: size_t,
 ) -> fmi3Status {
-    unsafe {
-        call::<M>(c, "fmi3SerializeFMUState", |i| {
-            let out = D.slice_mut(bytes, size, "serializedState[]")?;
-            i.serialize_fmu_state(StateHandle::from_ptr(state), out)
-        })
-    }
+    unsafe { ffi::fmu_states::serialize::<Instance<M>>(c, state, bytes, size, &STATE_SHIMS, &D) }
 }
 pub unsafe fn deserialize_fmu_state<M: Model>(
     c: fmi3Instance,
@@ -443,16 +416,7 @@ pub unsafe fn deserialize_fmu_state<M: Model>(
     size: size_t,
     state: *mut fmi3FMUState,
 ) -> fmi3Status {
-    unsafe {
-        call::<M>(c, "fmi3DeserializeFMUState", |i| {
-            let blob = D.slice(bytes, size, "serializedState[]")?;
-            let slot = out_ptr(state, "FMUState (fmi3FMUState*)")?;
-            *slot = i
-                .deserialize_fmu_state(blob, StateHandle::from_ptr(*slot))?
-                .as_ptr();
-            Ok(Fmi2Res::Ok)
-        })
-    }
+    unsafe { ffi::fmu_states::deserialize::<Instance<M>>(c, bytes, size, state, &STATE_SHIMS, &D) }
 }
 
 pub unsafe fn do_step<M: Model>(
