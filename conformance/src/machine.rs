@@ -4,6 +4,7 @@
 //! instance's state back through the C interface. `fmi2::suite::Fmu` and
 //! `fmi3::suite::Fmu` implement [`Standard`] with their state table, their
 //! calls and their model description.
+use fmi2::table::StateTable;
 use std::fmt::Debug;
 
 /// The outcome of one call, as far as these checks need it.
@@ -23,30 +24,38 @@ pub struct Logged {
     pub text: String,
 }
 
-/// One standard's state machine and an FMU that follows it.
+/// One standard's state machine and an FMU that follows it. The table is
+/// the layer's own (`fmi2::table::StateTable`), read here, not restated.
 pub trait Standard {
     type State: Copy + PartialEq + Debug + 'static;
     type Function: Copy + PartialEq + Debug + 'static;
+    type Table: StateTable<State = Self::State, Function = Self::Function>;
     type Harness;
 
     /// The states the layer can be in, with those the suite drives into.
-    const REACHABLE: &'static [Self::State];
+    const REACHABLE: &'static [Self::State] = <Self::Table as StateTable>::REACHABLE;
     /// Every state of the table, to read a state's name from a message.
-    const ALL_STATES: &'static [Self::State];
+    const ALL_STATES: &'static [Self::State] = <Self::Table as StateTable>::STATES;
     /// Every function of the table.
-    const FUNCTIONS: &'static [Self::Function];
+    const FUNCTIONS: &'static [Self::Function] = <Self::Table as StateTable>::FUNCTIONS;
     /// The states valid calls lead to (a random walk must visit them all).
     const LIFE_CYCLE: &'static [Self::State];
     /// The calls that move the life cycle on: initialization in and out, a step.
     const FORWARD: [Self::Function; 3];
     const DO_STEP: Self::Function;
-    const INSTANTIATED: Self::State;
-    const ERROR: Self::State;
-    const FATAL: Self::State;
+    const INSTANTIATED: Self::State = <Self::Table as StateTable>::INSTANTIATED;
+    const ERROR: Self::State = <Self::Table as StateTable>::ERROR;
+    const FATAL: Self::State = <Self::Table as StateTable>::FATAL;
 
-    fn allowed(f: Self::Function) -> u16;
-    fn bit(s: Self::State) -> u16;
-    fn state_name(s: Self::State) -> &'static str;
+    fn allowed(f: Self::Function) -> u16 {
+        <Self::Table as StateTable>::allowed(f)
+    }
+    fn bit(s: Self::State) -> u16 {
+        <Self::Table as StateTable>::bit(s)
+    }
+    fn state_name(s: Self::State) -> &'static str {
+        <Self::Table as StateTable>::state_name(s)
+    }
     /// The concrete function called for a table entry.
     fn name(f: Self::Function) -> &'static str;
     /// Where a successful `f` in `s` leads, by the standard's diagram.

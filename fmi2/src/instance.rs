@@ -5,8 +5,9 @@
 use crate::clock::SimTime;
 use crate::fmu_state::{FmuStates, Snapshot, StateFunctions, StateRegistry, FMI2_NAMES};
 use crate::ffi::CallTarget;
+use crate::table::StateTable;
 use crate::logging::{c_string, Log, LogFilter, Logger, LOG_STATUS_FATAL};
-use crate::state::{is_allowed, Function, State};
+use crate::state::{Fmi2Table, Function, State};
 use crate::status::{Fmi2Error, Fmi2Res, Fmi2Result};
 use crate::types::{fmi2CallbackFunctions, fmi2CoSimulation, fmi2ModelExchange, fmi2Status};
 use crate::variables::{Access, Causality, VarType, Variable};
@@ -351,22 +352,14 @@ impl<M: Model> Instance<M> {
     fn failed(&mut self, fname: &str, e: Fmi2Error) -> fmi2Status {
         self.logger
             .log_status(e.status(), &format!("{fname}: {}", e.message()));
-        match e {
-            Fmi2Error::Fatal(_) => self.run.state = State::Fatal,
-            Fmi2Error::Error(_) if self.run.state != State::Fatal => self.run.state = State::Error,
-            _ => {}
-        }
+        self.run.state = Fmi2Table::after_failure(&e, self.run.state);
         e.status()
     }
 
     /// The state-table check of [`crate::state`].
     #[inline]
     pub fn check(&self, f: Function) -> Fmi2Result<()> {
-        if is_allowed(f, self.run.state) {
-            Ok(())
-        } else {
-            Err(illegal_sequence(self.run.state))
-        }
+        Fmi2Table::check(f, self.run.state)
     }
 
     /// `fmi2SetDebugLogging`.
@@ -599,11 +592,6 @@ impl<M: Model> CallTarget for Instance<M> {
     }
 }
 
-#[cold]
-#[inline(never)]
-fn illegal_sequence(state: State) -> Fmi2Error {
-    Fmi2Error::error(format!("illegal call sequence (state {})", state.name()))
-}
 
 #[cfg(test)]
 mod tests {

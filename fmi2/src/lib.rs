@@ -81,6 +81,7 @@ pub mod serialize;
 pub mod shims;
 pub mod state;
 pub mod status;
+pub mod table;
 pub mod types;
 pub mod variables;
 pub mod xml;

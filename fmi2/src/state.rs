@@ -35,6 +35,7 @@
 //!   Discard as "go on" would then simulate with the old parameter and never
 //!   notice; an out-of-range parameter is a mistake in the experiment set-up
 //!   that must stop the run, with a message naming the value and its range.
+use crate::table::StateTable;
 use serde::{Deserialize, Serialize};
 
 /// One state of an instance. The discriminants are bits so that the allowed
@@ -192,9 +193,54 @@ pub const fn allowed(f: Function) -> u16 {
 }
 
 /// Is `f` allowed in `s`?
-#[inline] // a constant mask and one AND once inlined, on every call of every shim
+#[inline]
 pub fn is_allowed(f: Function, s: State) -> bool {
-    allowed(f) & s.bit() != 0
+    Fmi2Table::is_allowed(f, s)
+}
+
+/// The FMI 2.0 table for the code that reads any standard's table.
+pub struct Fmi2Table;
+
+impl StateTable for Fmi2Table {
+    type State = State;
+    type Function = Function;
+    const STATES: &'static [State] = &[
+        Instantiated,
+        InitializationMode,
+        StepComplete,
+        StepInProgress,
+        StepFailed,
+        StepCanceled,
+        Terminated,
+        Error,
+        Fatal,
+    ];
+    /// `StepInProgress` and `StepCanceled` are never entered (`fmi2DoStep`
+    /// is synchronous).
+    const REACHABLE: &'static [State] = &[
+        Instantiated,
+        InitializationMode,
+        StepComplete,
+        StepFailed,
+        Terminated,
+        Error,
+        Fatal,
+    ];
+    const FUNCTIONS: &'static [Function] = Function::ALL;
+    const INSTANTIATED: State = Instantiated;
+    const ERROR: State = Error;
+    const FATAL: State = Fatal;
+    #[inline]
+    fn allowed(f: Function) -> u16 {
+        allowed(f)
+    }
+    #[inline]
+    fn bit(s: State) -> u16 {
+        s.bit()
+    }
+    fn state_name(s: State) -> &'static str {
+        s.name()
+    }
 }
 
 #[cfg(test)]

@@ -9,10 +9,11 @@
 //! Every method returns `fmi2::Fmi2Result`; the FMI 3.0 statuses are the
 //! FMI 2.0 ones without `fmi2Pending`, and the shims turn them into
 //! `fmi3Status`.
-use crate::state::{is_allowed, Function, State};
+use crate::state::{Fmi3Table, Function, State};
 use crate::types::{fmi3InstanceEnvironment, fmi3LogMessageCallback, fmi3Status};
 use fmi2::clock::SimTime;
 use fmi2::ffi::CallTarget;
+use fmi2::table::StateTable;
 use fmi2::instance::{resource_dir_from_uri, GetValue, SetValue, VrIndex};
 use fmi2::logging::{
     c_string, LogFilter, LogSink, LOG_STATUS_ERROR, LOG_STATUS_FATAL, LOG_STATUS_WARNING,
@@ -294,22 +295,14 @@ impl<M: Model> Instance<M> {
         let status = fmi3Status::from_fmi2(e.status());
         self.logger
             .log_status(status, &format!("{fname}: {}", e.message()));
-        match e {
-            Fmi2Error::Fatal(_) => self.run.state = State::Fatal,
-            Fmi2Error::Error(_) if self.run.state != State::Fatal => self.run.state = State::Error,
-            _ => {}
-        }
+        self.run.state = Fmi3Table::after_failure(&e, self.run.state);
         status
     }
 
     /// The state-table check of [`crate::state`].
     #[inline]
     pub fn check(&self, f: Function) -> Fmi2Result<()> {
-        if is_allowed(f, self.run.state) {
-            Ok(())
-        } else {
-            Err(illegal_sequence(self.run.state))
-        }
+        Fmi3Table::check(f, self.run.state)
     }
 
     /// `fmi3SetDebugLogging`.
@@ -605,8 +598,3 @@ impl<M: Model> CallTarget for Instance<M> {
     }
 }
 
-#[cold]
-#[inline(never)]
-fn illegal_sequence(state: State) -> Fmi2Error {
-    Fmi2Error::error(format!("illegal call sequence (state {})", state.name()))
-}

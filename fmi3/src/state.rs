@@ -10,6 +10,7 @@
 //! state this FMU can be in. `StepDiscarded` is where `fmi3DoStep`
 //! returning `fmi3Discard` leaves the instance: it can be read, reset,
 //! restored from an FMU state or terminated, but not stepped.
+use fmi2::table::StateTable;
 use serde::{Deserialize, Serialize};
 
 /// One state of an instance; the discriminants are bits so that the allowed
@@ -233,7 +234,33 @@ pub const fn allowed(f: Function) -> u16 {
 /// Is `f` allowed in `s`?
 #[inline]
 pub fn is_allowed(f: Function, s: State) -> bool {
-    allowed(f) & s.bit() != 0
+    Fmi3Table::is_allowed(f, s)
+}
+
+/// The FMI 3.0 table for the code that reads any standard's table
+/// (`fmi2::table`).
+pub struct Fmi3Table;
+
+impl StateTable for Fmi3Table {
+    type State = State;
+    type Function = Function;
+    const STATES: &'static [State] = State::ALL;
+    const REACHABLE: &'static [State] = State::REACHABLE;
+    const FUNCTIONS: &'static [Function] = Function::ALL;
+    const INSTANTIATED: State = Instantiated;
+    const ERROR: State = Error;
+    const FATAL: State = Fatal;
+    #[inline]
+    fn allowed(f: Function) -> u16 {
+        allowed(f)
+    }
+    #[inline]
+    fn bit(s: State) -> u16 {
+        s.bit()
+    }
+    fn state_name(s: State) -> &'static str {
+        s.name()
+    }
 }
 
 #[cfg(test)]

@@ -28,7 +28,8 @@
 //! serialized into another instance, continue bit for bit.
 use super::{Api, Harness};
 use crate::machine::{Logged, Outcome, Snapshots, Standard};
-use ::fmi2::state::{allowed, is_allowed};
+use ::fmi2::state::{is_allowed, Fmi2Table};
+use ::fmi2::table::StateTable;
 pub use ::fmi2::state::{Function, State};
 use ::fmi2::types::*;
 use ::fmi2::variables::{Causality, Value};
@@ -37,30 +38,10 @@ use std::ptr;
 
 use fmi2Status::*;
 
-/// Every state of the table. `StepInProgress` and `StepCanceled` are never
-/// entered by this layer (`fmi2DoStep` is synchronous), so the suite drives
-/// instances into the others only.
-pub const REACHABLE: &[State] = &[
-    State::Instantiated,
-    State::InitializationMode,
-    State::StepComplete,
-    State::StepFailed,
-    State::Terminated,
-    State::Error,
-    State::Fatal,
-];
-/// Every state of the table, to read a state's name from a message.
-const ALL_STATES: &[State] = &[
-    State::Instantiated,
-    State::InitializationMode,
-    State::StepComplete,
-    State::StepInProgress,
-    State::StepFailed,
-    State::StepCanceled,
-    State::Terminated,
-    State::Error,
-    State::Fatal,
-];
+/// The states the suite drives instances into: every state of the table
+/// but `StepInProgress` and `StepCanceled`, which this layer never enters
+/// (`fmi2DoStep` is synchronous).
+pub const REACHABLE: &[State] = Fmi2Table::REACHABLE;
 
 /// An input the suite may set: its value reference and start value.
 #[derive(Clone, Copy, Debug)]
@@ -432,11 +413,9 @@ fn input_vr(i: &Input) -> u32 {
 impl Standard for Fmu {
     type State = State;
     type Function = Function;
+    type Table = Fmi2Table;
     type Harness = Harness;
 
-    const REACHABLE: &'static [State] = REACHABLE;
-    const ALL_STATES: &'static [State] = ALL_STATES;
-    const FUNCTIONS: &'static [Function] = Function::ALL;
     const LIFE_CYCLE: &'static [State] = &[
         State::Instantiated,
         State::InitializationMode,
@@ -450,19 +429,7 @@ impl Standard for Fmu {
         Function::DoStep,
     ];
     const DO_STEP: Function = Function::DoStep;
-    const INSTANTIATED: State = State::Instantiated;
-    const ERROR: State = State::Error;
-    const FATAL: State = State::Fatal;
 
-    fn allowed(f: Function) -> u16 {
-        allowed(f)
-    }
-    fn bit(s: State) -> u16 {
-        s.bit()
-    }
-    fn state_name(s: State) -> &'static str {
-        s.name()
-    }
     fn name(f: Function) -> &'static str {
         name(f)
     }

@@ -11,7 +11,7 @@ use super::{Api, Harness};
 use crate::fmi2::suite::declared_absent;
 use crate::machine::{Logged, Outcome, Snapshots, Standard};
 use ::fmi2::Model;
-use ::fmi3::state::{allowed, is_allowed};
+use ::fmi3::state::{is_allowed, Fmi3Table};
 pub use ::fmi3::state::{Function, State};
 use ::fmi3::types::*;
 use std::ptr;
@@ -344,11 +344,9 @@ pub unsafe fn call(fmu: &Fmu, h: &Harness, f: Function, in_state: Option<State>)
 impl Standard for Fmu {
     type State = State;
     type Function = Function;
+    type Table = Fmi3Table;
     type Harness = Harness;
 
-    const REACHABLE: &'static [State] = State::REACHABLE;
-    const ALL_STATES: &'static [State] = State::ALL;
-    const FUNCTIONS: &'static [Function] = Function::ALL;
     const LIFE_CYCLE: &'static [State] = &[
         State::Instantiated,
         State::InitializationMode,
@@ -362,19 +360,7 @@ impl Standard for Fmu {
         Function::DoStep,
     ];
     const DO_STEP: Function = Function::DoStep;
-    const INSTANTIATED: State = State::Instantiated;
-    const ERROR: State = State::Error;
-    const FATAL: State = State::Fatal;
 
-    fn allowed(f: Function) -> u16 {
-        allowed(f)
-    }
-    fn bit(s: State) -> u16 {
-        s.bit()
-    }
-    fn state_name(s: State) -> &'static str {
-        s.name()
-    }
     fn name(f: Function) -> &'static str {
         name(f)
     }
