@@ -26,6 +26,15 @@
 //! GUID, the payload length and a CRC-32, so foreign or damaged blobs are
 //! refused with a message.
 //!
+//! The standard-neutral core that the FMI 3.0 layer (`fmi3`) sits on as
+//! well lives here: [`ffi`] (the shims' pointer checks, panic containment
+//! and FMU-state shims, over the `CallTarget` trait both instances
+//! implement), [`table`] (the `StateTable` trait both state tables
+//! implement), [`run`] (experiment, reset, step and parameter changes on
+//! the [`fmu_state::Snapshot`] both instances keep), [`fmu_state`] (the
+//! FMU-state calls, `FmuStates`) and the pieces of [`xml`] both model
+//! descriptions share.
+//!
 //! What a model can do ([`Capabilities`]), whether it asks to stop
 //! ([`Model::wants_to_terminate`]) and what it ships in `resources/`
 //! ([`Model::default_resources`]) are declared by the model; the XML, the
