@@ -252,8 +252,8 @@ pub struct StateShims {
 }
 
 /// The shims of the six FMU-state functions, for both standards: the
-/// importer's pointers become [`StateHandle`]s (nothing is read through
-/// them) and the calls of [`FmuStates`] run under [`call`].
+/// importer's pointers become [`StateHandle`](crate::fmu_state::StateHandle)s (nothing is read through
+/// them) and the calls of [`FmuStates`](crate::fmu_state::FmuStates) run under [`call`].
 ///
 /// # Safety
 /// For every function: `c` as [`instance`]; each pointer argument NULL or
