@@ -518,11 +518,14 @@ pub unsafe fn get_string_status<M: Model>(
 /// linked into the same binary: the symbols would clash).
 ///
 /// The functions are also ordinary Rust items, so tests can call
-/// `my_crate::fmi2DoStep(...)` directly through the rlib.
+/// `my_crate::fmi2DoStep(...)` directly through the rlib. All but the four
+/// without an instance argument are forwarders, listed by name and
+/// signature for [`__fmi_forward!`](crate::__fmi_forward), which
+/// `fmi3::export_fmu3!` uses as well.
 #[macro_export]
 macro_rules! export_fmu {
     ($model:ty) => {
-        #[allow(non_snake_case, clippy::missing_safety_doc)]
+        #[allow(non_snake_case, clippy::missing_safety_doc, clippy::too_many_arguments)]
         mod __fmi2_exports {
             use super::*;
             use $crate::libc::{c_char, c_int, size_t};
@@ -537,15 +540,6 @@ macro_rules! export_fmu {
             #[no_mangle]
             pub unsafe extern "C" fn fmi2GetVersion() -> *const c_char {
                 s::get_version()
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi2SetDebugLogging(
-                c: fmi2Component,
-                on: fmi2Boolean,
-                n: size_t,
-                cats: *const fmi2String,
-            ) -> fmi2Status {
-                s::set_debug_logging::<M>(c, on, n, cats)
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2Instantiate(
@@ -563,238 +557,66 @@ macro_rules! export_fmu {
             pub unsafe extern "C" fn fmi2FreeInstance(c: fmi2Component) {
                 s::free_instance::<M>(c)
             }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi2SetupExperiment(
-                c: fmi2Component,
-                tol_defined: fmi2Boolean,
-                tol: fmi2Real,
-                start: fmi2Real,
-                stop_defined: fmi2Boolean,
-                stop: fmi2Real,
-            ) -> fmi2Status {
-                s::setup_experiment::<M>(c, tol_defined, tol, start, stop_defined, stop)
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi2EnterInitializationMode(c: fmi2Component) -> fmi2Status {
-                s::enter_initialization_mode::<M>(c)
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi2ExitInitializationMode(c: fmi2Component) -> fmi2Status {
-                s::exit_initialization_mode::<M>(c)
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi2Terminate(c: fmi2Component) -> fmi2Status {
-                s::terminate::<M>(c)
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi2Reset(c: fmi2Component) -> fmi2Status {
-                s::reset::<M>(c)
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi2GetReal(
-                c: fmi2Component,
-                vr: *const fmi2ValueReference,
-                n: size_t,
-                v: *mut fmi2Real,
-            ) -> fmi2Status {
-                s::get_real::<M>(c, vr, n, v)
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi2GetInteger(
-                c: fmi2Component,
-                vr: *const fmi2ValueReference,
-                n: size_t,
-                v: *mut fmi2Integer,
-            ) -> fmi2Status {
-                s::get_integer::<M>(c, vr, n, v)
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi2GetBoolean(
-                c: fmi2Component,
-                vr: *const fmi2ValueReference,
-                n: size_t,
-                v: *mut fmi2Boolean,
-            ) -> fmi2Status {
-                s::get_boolean::<M>(c, vr, n, v)
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi2GetString(
-                c: fmi2Component,
-                vr: *const fmi2ValueReference,
-                n: size_t,
-                v: *mut fmi2String,
-            ) -> fmi2Status {
-                s::get_string::<M>(c, vr, n, v)
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi2SetReal(
-                c: fmi2Component,
-                vr: *const fmi2ValueReference,
-                n: size_t,
-                v: *const fmi2Real,
-            ) -> fmi2Status {
-                s::set_real::<M>(c, vr, n, v)
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi2SetInteger(
-                c: fmi2Component,
-                vr: *const fmi2ValueReference,
-                n: size_t,
-                v: *const fmi2Integer,
-            ) -> fmi2Status {
-                s::set_integer::<M>(c, vr, n, v)
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi2SetBoolean(
-                c: fmi2Component,
-                vr: *const fmi2ValueReference,
-                n: size_t,
-                v: *const fmi2Boolean,
-            ) -> fmi2Status {
-                s::set_boolean::<M>(c, vr, n, v)
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi2SetString(
-                c: fmi2Component,
-                vr: *const fmi2ValueReference,
-                n: size_t,
-                v: *const fmi2String,
-            ) -> fmi2Status {
-                s::set_string::<M>(c, vr, n, v)
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi2GetFMUstate(
-                c: fmi2Component,
-                st: *mut fmi2FMUstate,
-            ) -> fmi2Status {
-                s::get_fmu_state::<M>(c, st)
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi2SetFMUstate(
-                c: fmi2Component,
-                st: fmi2FMUstate,
-            ) -> fmi2Status {
-                s::set_fmu_state::<M>(c, st)
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi2FreeFMUstate(
-                c: fmi2Component,
-                st: *mut fmi2FMUstate,
-            ) -> fmi2Status {
-                s::free_fmu_state::<M>(c, st)
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi2SerializedFMUstateSize(
-                c: fmi2Component,
-                st: fmi2FMUstate,
-                size: *mut size_t,
-            ) -> fmi2Status {
-                s::serialized_fmu_state_size::<M>(c, st, size)
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi2SerializeFMUstate(
-                c: fmi2Component,
-                st: fmi2FMUstate,
-                b: *mut fmi2Byte,
-                size: size_t,
-            ) -> fmi2Status {
-                s::serialize_fmu_state::<M>(c, st, b, size)
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi2DeSerializeFMUstate(
-                c: fmi2Component,
-                b: *const fmi2Byte,
-                size: size_t,
-                st: *mut fmi2FMUstate,
-            ) -> fmi2Status {
-                s::de_serialize_fmu_state::<M>(c, b, size, st)
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi2GetDirectionalDerivative(
-                c: fmi2Component,
-                u: *const fmi2ValueReference,
-                nu: size_t,
-                k: *const fmi2ValueReference,
-                nk: size_t,
-                dk: *const fmi2Real,
-                du: *mut fmi2Real,
-            ) -> fmi2Status {
-                s::get_directional_derivative::<M>(c, u, nu, k, nk, dk, du)
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi2SetRealInputDerivatives(
-                c: fmi2Component,
-                vr: *const fmi2ValueReference,
-                n: size_t,
-                order: *const fmi2Integer,
-                v: *const fmi2Real,
-            ) -> fmi2Status {
-                s::set_real_input_derivatives::<M>(c, vr, n, order, v)
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi2GetRealOutputDerivatives(
-                c: fmi2Component,
-                vr: *const fmi2ValueReference,
-                n: size_t,
-                order: *const fmi2Integer,
-                v: *mut fmi2Real,
-            ) -> fmi2Status {
-                s::get_real_output_derivatives::<M>(c, vr, n, order, v)
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi2DoStep(
-                c: fmi2Component,
-                t: fmi2Real,
-                h: fmi2Real,
-                no_prior: fmi2Boolean,
-            ) -> fmi2Status {
-                s::do_step::<M>(c, t, h, no_prior)
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi2CancelStep(c: fmi2Component) -> fmi2Status {
-                s::cancel_step::<M>(c)
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi2GetStatus(
-                c: fmi2Component,
-                k: c_int,
-                v: *mut c_int,
-            ) -> fmi2Status {
-                s::get_status::<M>(c, k, v)
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi2GetRealStatus(
-                c: fmi2Component,
-                k: c_int,
-                v: *mut fmi2Real,
-            ) -> fmi2Status {
-                s::get_real_status::<M>(c, k, v)
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi2GetIntegerStatus(
-                c: fmi2Component,
-                k: c_int,
-                v: *mut fmi2Integer,
-            ) -> fmi2Status {
-                s::get_integer_status::<M>(c, k, v)
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi2GetBooleanStatus(
-                c: fmi2Component,
-                k: c_int,
-                v: *mut fmi2Boolean,
-            ) -> fmi2Status {
-                s::get_boolean_status::<M>(c, k, v)
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi2GetStringStatus(
-                c: fmi2Component,
-                k: c_int,
-                v: *mut fmi2String,
-            ) -> fmi2Status {
-                s::get_string_status::<M>(c, k, v)
+
+            $crate::__fmi_forward! { s, M, fmi2Component, fmi2Status;
+                fmi2SetDebugLogging(on: fmi2Boolean, n: size_t, cats: *const fmi2String) => set_debug_logging;
+                fmi2SetupExperiment(
+                    tol_defined: fmi2Boolean, tol: fmi2Real, start: fmi2Real,
+                    stop_defined: fmi2Boolean, stop: fmi2Real
+                ) => setup_experiment;
+                fmi2EnterInitializationMode() => enter_initialization_mode;
+                fmi2ExitInitializationMode() => exit_initialization_mode;
+                fmi2Terminate() => terminate;
+                fmi2Reset() => reset;
+                fmi2GetReal(vr: *const fmi2ValueReference, n: size_t, v: *mut fmi2Real) => get_real;
+                fmi2GetInteger(vr: *const fmi2ValueReference, n: size_t, v: *mut fmi2Integer) => get_integer;
+                fmi2GetBoolean(vr: *const fmi2ValueReference, n: size_t, v: *mut fmi2Boolean) => get_boolean;
+                fmi2GetString(vr: *const fmi2ValueReference, n: size_t, v: *mut fmi2String) => get_string;
+                fmi2SetReal(vr: *const fmi2ValueReference, n: size_t, v: *const fmi2Real) => set_real;
+                fmi2SetInteger(vr: *const fmi2ValueReference, n: size_t, v: *const fmi2Integer) => set_integer;
+                fmi2SetBoolean(vr: *const fmi2ValueReference, n: size_t, v: *const fmi2Boolean) => set_boolean;
+                fmi2SetString(vr: *const fmi2ValueReference, n: size_t, v: *const fmi2String) => set_string;
+                fmi2GetFMUstate(st: *mut fmi2FMUstate) => get_fmu_state;
+                fmi2SetFMUstate(st: fmi2FMUstate) => set_fmu_state;
+                fmi2FreeFMUstate(st: *mut fmi2FMUstate) => free_fmu_state;
+                fmi2SerializedFMUstateSize(st: fmi2FMUstate, size: *mut size_t) => serialized_fmu_state_size;
+                fmi2SerializeFMUstate(st: fmi2FMUstate, b: *mut fmi2Byte, size: size_t) => serialize_fmu_state;
+                fmi2DeSerializeFMUstate(b: *const fmi2Byte, size: size_t, st: *mut fmi2FMUstate) => de_serialize_fmu_state;
+                fmi2GetDirectionalDerivative(
+                    u: *const fmi2ValueReference, nu: size_t, k: *const fmi2ValueReference, nk: size_t,
+                    dk: *const fmi2Real, du: *mut fmi2Real
+                ) => get_directional_derivative;
+                fmi2SetRealInputDerivatives(
+                    vr: *const fmi2ValueReference, n: size_t, order: *const fmi2Integer, v: *const fmi2Real
+                ) => set_real_input_derivatives;
+                fmi2GetRealOutputDerivatives(
+                    vr: *const fmi2ValueReference, n: size_t, order: *const fmi2Integer, v: *mut fmi2Real
+                ) => get_real_output_derivatives;
+                fmi2DoStep(t: fmi2Real, h: fmi2Real, no_prior: fmi2Boolean) => do_step;
+                fmi2CancelStep() => cancel_step;
+                fmi2GetStatus(k: c_int, v: *mut c_int) => get_status;
+                fmi2GetRealStatus(k: c_int, v: *mut fmi2Real) => get_real_status;
+                fmi2GetIntegerStatus(k: c_int, v: *mut fmi2Integer) => get_integer_status;
+                fmi2GetBooleanStatus(k: c_int, v: *mut fmi2Boolean) => get_boolean_status;
+                fmi2GetStringStatus(k: c_int, v: *mut fmi2String) => get_string_status;
             }
         }
         pub use __fmi2_exports::*;
     };
+}
+
+/// Exported functions that hand their arguments, after the instance, to
+/// the shim of the same arguments in the module `$s` (used by
+/// [`export_fmu!`] and `fmi3::export_fmu3!`): `$inst` is the standard's
+/// instance type, `$status` its status.
+#[doc(hidden)]
+#[macro_export]
+macro_rules! __fmi_forward {
+    ($s:ident, $m:ty, $inst:ty, $status:ty;
+     $( $name:ident ( $($arg:ident : $t:ty),* ) => $shim:ident; )*) => {$(
+        #[no_mangle]
+        pub unsafe extern "C" fn $name(c: $inst, $($arg: $t),*) -> $status {
+            $s::$shim::<$m>(c, $($arg),*)
+        }
+    )*};
 }

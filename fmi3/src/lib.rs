@@ -42,6 +42,9 @@ pub mod types;
 pub mod xml;
 
 pub use fmi2::Model;
+/// The FMI 2.0 crate, for the macros this one shares with it.
+#[doc(hidden)]
+pub use fmi2 as __fmi2;
 pub use instance::{token, token_uuid, Instance};
 pub use package::package_metadata;
 
@@ -51,7 +54,8 @@ pub use package::package_metadata;
 /// serves both packages. Invoke it once per binary.
 ///
 /// The functions come in families, each written once as a helper macro and
-/// listed here by name: the forwarders to a shim of the same arguments, the
+/// listed here by name: the forwarders to a shim of the same arguments
+/// (`fmi2::__fmi_forward!`, shared with `fmi2::export_fmu!`), the
 /// getters and setters of the types no variable of this layer has, the
 /// capabilities it refuses (with the reason in [`shims::why`]), and the
 /// functions of the other two interfaces.
@@ -103,7 +107,7 @@ macro_rules! export_fmu3 {
                 s::instantiate_other::<M>("fmi3InstantiateScheduledExecution", env, log)
             }
 
-            $crate::__fmi3_forward! { M;
+            $crate::__fmi2::__fmi_forward! { s, M, fmi3Instance, fmi3Status;
                 fmi3SetDebugLogging(on: fmi3Boolean, n: size_t, cats: *const fmi3String) => set_debug_logging;
                 fmi3EnterInitializationMode(
                     tol_defined: fmi3Boolean, tol: fmi3Float64, start: fmi3Float64,
@@ -240,28 +244,13 @@ macro_rules! export_fmu3 {
     };
 }
 
-/// Functions that hand their arguments, after the instance, to the shim of
-/// the same arguments (used by [`export_fmu3!`]).
-#[doc(hidden)]
-#[macro_export]
-macro_rules! __fmi3_forward {
-    ($m:ty; $( $name:ident ( $($arg:ident : $t:ty),* ) => $shim:ident; )*) => {$(
-        #[no_mangle]
-        pub unsafe extern "C" fn $name(
-            c: $crate::types::fmi3Instance, $($arg: $t),*
-        ) -> $crate::types::fmi3Status {
-            $crate::shims::$shim::<$m>(c, $($arg),*)
-        }
-    )*};
-}
-
 /// The getter and the setter of one type this layer has variables of
 /// (used by [`export_fmu3!`]).
 #[doc(hidden)]
 #[macro_export]
 macro_rules! __fmi3_get_set {
     ($m:ty; $( $get:ident / $set:ident : $t:ty => $get_shim:ident / $set_shim:ident; )*) => {$(
-        $crate::__fmi3_forward! { $m;
+        $crate::__fmi2::__fmi_forward! { s, $m, $crate::types::fmi3Instance, $crate::types::fmi3Status;
             $get(vr: *const $crate::types::fmi3ValueReference, n: $crate::libc::size_t, v: *mut $t, nv: $crate::libc::size_t) => $get_shim;
             $set(vr: *const $crate::types::fmi3ValueReference, n: $crate::libc::size_t, v: *const $t, nv: $crate::libc::size_t) => $set_shim;
         }
