@@ -26,142 +26,48 @@
 //! travels as a checked `StateHandle` (`fmi2::fmu_state`).
 #![allow(clippy::missing_safety_doc)]
 
-use crate::fmu_state::StateHandle;
 use crate::instance::Instance;
-use crate::logging::LOG_STATUS_FATAL;
+use crate::ffi::{self, opt_str, out_ptr, panic_text, Dialect, StateShims};
 use crate::state::Function;
 use crate::status::{Fmi2Error, Fmi2Res, Fmi2Result};
 use crate::types::*;
 use crate::Model;
 use libc::{c_char, c_int, size_t};
-use std::any::Any;
-use std::ffi::CStr;
 use std::panic::{catch_unwind, AssertUnwindSafe};
 use std::ptr;
 
-fn panic_text(p: &(dyn Any + Send)) -> String {
-    if let Some(s) = p.downcast_ref::<&str>() {
-        (*s).to_owned()
-    } else if let Some(s) = p.downcast_ref::<String>() {
-        s.clone()
-    } else {
-        "(no message)".to_owned()
-    }
-}
+/// How these shims word a bad array argument.
+const D: Dialect = Dialect { length: "nvr =", values: "value" };
 
-/// The instance behind a component pointer, if it is one of ours and alive.
+/// The instance behind an instance pointer ([`ffi::instance`]).
 ///
 /// # Safety
-/// `c` must be NULL or a pointer returned by [`Instance::into_raw`] (for
-/// this `M`) that has not been freed; the magic check catches most
-/// violations but cannot make them sound.
-pub unsafe fn instance<'a, M: Model>(c: *mut libc::c_void) -> Option<&'a mut Instance<M>> {
-    // SAFETY: the caller's contract: NULL or a live `Instance<M>`, whose
-    // first field (`repr(C)`) is the magic.
-    let inst = unsafe { (c as *mut Instance<M>).as_mut()? };
-    inst.is_live().then_some(inst)
-}
-
-/// `fmi2FreeInstance` / `fmi3FreeInstance`: frees the instance behind `c`
-/// (all its FMU states with it); anything else is ignored.
-///
-/// # Safety
-/// As [`instance`]; `c` must not be used afterwards.
-pub unsafe fn free_raw<M: Model>(c: *mut libc::c_void) {
+/// As [`ffi::instance`].
+pub unsafe fn instance<'a, M: Model>(c: fmi2Component) -> Option<&'a mut Instance<M>> {
     // SAFETY: the caller's contract.
-    if let Some(inst) = unsafe { instance::<M>(c) } {
-        inst.kill();
-        // SAFETY: a live instance came from `Box::into_raw` in `into_raw`,
-        // and is freed once: its magic is gone now.
-        drop(unsafe { Box::from_raw(c as *mut Instance<M>) });
-    }
+    unsafe { ffi::instance(c) }
 }
 
-/// Runs `f` on the instance behind `c` with panic containment.
+/// `fmi2FreeInstance` ([`ffi::free_raw`]).
 ///
 /// # Safety
-/// As [`instance`].
+/// As [`ffi::free_raw`].
+pub unsafe fn free_raw<M: Model>(c: fmi2Component) {
+    // SAFETY: the caller's contract.
+    unsafe { ffi::free_raw::<Instance<M>>(c) }
+}
+
+/// Runs `f` on the instance behind `c` with panic containment ([`ffi::call`]).
+///
+/// # Safety
+/// As [`ffi::instance`].
 unsafe fn call<M: Model>(
     c: fmi2Component,
     fname: &'static str,
     f: impl FnOnce(&mut Instance<M>) -> Fmi2Result,
 ) -> fmi2Status {
     // SAFETY: the caller's contract.
-    let Some(inst) = (unsafe { instance::<M>(c) }) else {
-        // No instance, hence no logger to report through.
-        eprintln!(
-            "{fname}: invalid fmi2Component {c:p} (NULL, freed, or not a {} instance)",
-            M::INFO.model_name
-        );
-        return fmi2Status::fmi2Error;
-    };
-    // The closure borrows the instance only while it runs, so the panic
-    // branch below can reach it again.
-    match catch_unwind(AssertUnwindSafe(|| {
-        let r = f(&mut *inst);
-        inst.finish(fname, r)
-    })) {
-        Ok(status) => status,
-        Err(payload) => {
-            inst.state = crate::state::State::Fatal;
-            let msg = format!("{fname}: the model panicked: {}", panic_text(&*payload));
-            inst.logger
-                .log(fmi2Status::fmi2Fatal, LOG_STATUS_FATAL, &msg);
-            fmi2Status::fmi2Fatal
-        }
-    }
-}
-
-unsafe fn slice<'a, T>(p: *const T, n: usize, what: &str) -> Fmi2Result<&'a [T]> {
-    if n == 0 {
-        Ok(&[])
-    } else if p.is_null() {
-        Err(Fmi2Error::error(format!("{what} is NULL but nvr = {n}")))
-    } else {
-        // SAFETY: the caller's contract: a non-NULL `p` points to `n`
-        // valid elements that outlive `'a`.
-        Ok(unsafe { std::slice::from_raw_parts(p, n) })
-    }
-}
-
-unsafe fn slice_mut<'a, T>(p: *mut T, n: usize, what: &str) -> Fmi2Result<&'a mut [T]> {
-    if n == 0 {
-        Ok(&mut [])
-    } else if p.is_null() {
-        Err(Fmi2Error::error(format!("{what} is NULL but nvr = {n}")))
-    } else {
-        // SAFETY: the caller's contract: a non-NULL `p` points to `n`
-        // valid elements that outlive `'a`.
-        Ok(unsafe { std::slice::from_raw_parts_mut(p, n) })
-    }
-}
-
-unsafe fn out_ptr<'a, T>(p: *mut T, what: &str) -> Fmi2Result<&'a mut T> {
-    // SAFETY: the caller's contract: `p` is NULL or points to a writable `T`
-    // that outlives `'a`.
-    unsafe { p.as_mut() }.ok_or_else(|| Fmi2Error::error(format!("{what} is NULL")))
-}
-
-/// A C string as `&str`; `None` for NULL.
-unsafe fn opt_str<'a>(s: *const c_char, what: &str) -> Fmi2Result<Option<&'a str>> {
-    if s.is_null() {
-        return Ok(None);
-    }
-    // SAFETY: the caller's contract: a non-NULL `s` is a NUL-terminated
-    // string that outlives `'a`.
-    unsafe { CStr::from_ptr(s) }
-        .to_str()
-        .map(Some)
-        .map_err(|_| Fmi2Error::error(format!("{what} is not valid UTF-8")))
-}
-
-/// `value[k]` of `fmi2SetString` as text: NULL and invalid UTF-8 are errors.
-unsafe fn string_value<'a>(p: fmi2String, k: usize) -> Fmi2Result<&'a str> {
-    // SAFETY: the caller's contract, which is `opt_str`'s.
-    match unsafe { opt_str(p, "a string value") }? {
-        Some(s) => Ok(s),
-        None => Err(Fmi2Error::error(format!("value[{k}] is NULL"))),
-    }
+    unsafe { ffi::call(c, fname, f) }
 }
 
 pub unsafe fn get_types_platform() -> *const c_char {
@@ -240,14 +146,7 @@ pub unsafe fn set_debug_logging<M: Model>(
 ) -> fmi2Status {
     unsafe {
         call::<M>(c, "fmi2SetDebugLogging", |i| {
-            let ptrs = slice(categories, n, "categories[]")?;
-            let mut names = Vec::with_capacity(n);
-            for (k, p) in ptrs.iter().enumerate() {
-                match opt_str(*p, "a category")? {
-                    Some(s) => names.push(s),
-                    None => return Err(Fmi2Error::error(format!("categories[{k}] is NULL"))),
-                }
-            }
+            let names = D.categories(categories, n)?;
             i.set_debug_logging(logging_on != fmi2False, &names)
         })
     }
@@ -300,7 +199,7 @@ pub unsafe fn get_real<M: Model>(
 ) -> fmi2Status {
     unsafe {
         call::<M>(c, "fmi2GetReal", |i| {
-            i.get_real(slice(vr, n, "vr[]")?, slice_mut(value, n, "value[]")?)
+            i.get_real(D.slice(vr, n, "vr[]")?, D.slice_mut(value, n, "value[]")?)
         })
     }
 }
@@ -312,7 +211,7 @@ pub unsafe fn get_integer<M: Model>(
 ) -> fmi2Status {
     unsafe {
         call::<M>(c, "fmi2GetInteger", |i| {
-            i.get_integer(slice(vr, n, "vr[]")?, slice_mut(value, n, "value[]")?)
+            i.get_integer(D.slice(vr, n, "vr[]")?, D.slice_mut(value, n, "value[]")?)
         })
     }
 }
@@ -324,7 +223,7 @@ pub unsafe fn get_boolean<M: Model>(
 ) -> fmi2Status {
     unsafe {
         call::<M>(c, "fmi2GetBoolean", |i| {
-            i.get_boolean(slice(vr, n, "vr[]")?, slice_mut(value, n, "value[]")?)
+            i.get_boolean(D.slice(vr, n, "vr[]")?, D.slice_mut(value, n, "value[]")?)
         })
     }
 }
@@ -336,7 +235,7 @@ pub unsafe fn get_string<M: Model>(
 ) -> fmi2Status {
     unsafe {
         call::<M>(c, "fmi2GetString", |i| {
-            i.get_string(slice(vr, n, "vr[]")?, slice_mut(value, n, "value[]")?)
+            i.get_string(D.slice(vr, n, "vr[]")?, D.slice_mut(value, n, "value[]")?)
         })
     }
 }
@@ -349,7 +248,7 @@ pub unsafe fn set_real<M: Model>(
 ) -> fmi2Status {
     unsafe {
         call::<M>(c, "fmi2SetReal", |i| {
-            i.set(slice(vr, n, "vr[]")?, slice(value, n, "value[]")?)
+            i.set(D.slice(vr, n, "vr[]")?, D.slice(value, n, "value[]")?)
         })
     }
 }
@@ -361,7 +260,7 @@ pub unsafe fn set_integer<M: Model>(
 ) -> fmi2Status {
     unsafe {
         call::<M>(c, "fmi2SetInteger", |i| {
-            i.set(slice(vr, n, "vr[]")?, slice(value, n, "value[]")?)
+            i.set(D.slice(vr, n, "vr[]")?, D.slice(value, n, "value[]")?)
         })
     }
 }
@@ -373,8 +272,8 @@ pub unsafe fn set_boolean<M: Model>(
 ) -> fmi2Status {
     unsafe {
         call::<M>(c, "fmi2SetBoolean", |i| {
-            let vals = slice(value, n, "value[]")?;
-            i.set_mapped(slice(vr, n, "vr[]")?, vals, |b| Ok(b != fmi2False))
+            let vals = D.slice(value, n, "value[]")?;
+            i.set_mapped(D.slice(vr, n, "vr[]")?, vals, |b| Ok(b != fmi2False))
         })
     }
 }
@@ -386,58 +285,44 @@ pub unsafe fn set_string<M: Model>(
 ) -> fmi2Status {
     unsafe {
         call::<M>(c, "fmi2SetString", |i| {
-            let vals = slice(value, n, "value[]")?;
+            let vals = D.slice(value, n, "value[]")?;
             // Every string is checked before the references, as the message
             // order has always been; `set_mapped` then reads them again in place.
             for (k, p) in vals.iter().enumerate() {
-                string_value(*p, k)?;
+                D.string_value(*p, k)?;
             }
             // (So the position in this closure's error text is never shown.)
-            i.set_mapped(slice(vr, n, "vr[]")?, vals, |p| string_value(p, 0))
+            i.set_mapped(D.slice(vr, n, "vr[]")?, vals, |p| D.string_value(p, 0))
         })
     }
 }
 
+/// The names of the FMU-state functions, for [`ffi::fmu_states`].
+const STATE_SHIMS: StateShims = StateShims {
+    get: "fmi2GetFMUstate",
+    set: "fmi2SetFMUstate",
+    free: "fmi2FreeFMUstate",
+    size: "fmi2SerializedFMUstateSize",
+    serialize: "fmi2SerializeFMUstate",
+    deserialize: "fmi2DeSerializeFMUstate",
+    pointer: "FMUstate (fmi2FMUstate*)",
+};
+
 pub unsafe fn get_fmu_state<M: Model>(c: fmi2Component, state: *mut fmi2FMUstate) -> fmi2Status {
-    unsafe {
-        call::<M>(c, "fmi2GetFMUstate", |i| {
-            let slot = out_ptr(state, "FMUstate (fmi2FMUstate*)")?;
-            *slot = i.get_fmu_state(StateHandle::from_ptr(*slot))?.as_ptr();
-            Ok(Fmi2Res::Ok)
-        })
-    }
+    unsafe { ffi::fmu_states::get::<Instance<M>>(c, state, &STATE_SHIMS) }
 }
 pub unsafe fn set_fmu_state<M: Model>(c: fmi2Component, state: fmi2FMUstate) -> fmi2Status {
-    unsafe {
-        call::<M>(c, "fmi2SetFMUstate", |i| {
-            i.set_fmu_state(StateHandle::from_ptr(state))
-        })
-    }
+    unsafe { ffi::fmu_states::set::<Instance<M>>(c, state, &STATE_SHIMS) }
 }
 pub unsafe fn free_fmu_state<M: Model>(c: fmi2Component, state: *mut fmi2FMUstate) -> fmi2Status {
-    unsafe {
-        call::<M>(c, "fmi2FreeFMUstate", |i| {
-            let Some(slot) = state.as_mut() else {
-                return Ok(Fmi2Res::Ok);
-            };
-            let r = i.free_fmu_state(StateHandle::from_ptr(*slot))?;
-            *slot = ptr::null_mut();
-            Ok(r)
-        })
-    }
+    unsafe { ffi::fmu_states::free::<Instance<M>>(c, state, &STATE_SHIMS) }
 }
 pub unsafe fn serialized_fmu_state_size<M: Model>(
     c: fmi2Component,
     state: fmi2FMUstate,
     size: *mut size_t,
 ) -> fmi2Status {
-    unsafe {
-        call::<M>(c, "fmi2SerializedFMUstateSize", |i| {
-            let out = out_ptr(size, "size (size_t*)")?;
-            *out = i.serialized_size(StateHandle::from_ptr(state))?;
-            Ok(Fmi2Res::Ok)
-        })
-    }
+    unsafe { ffi::fmu_states::size::<Instance<M>>(c, state, size, &STATE_SHIMS) }
 }
 pub unsafe fn serialize_fmu_state<M: Model>(
     c: fmi2Component,
@@ -445,12 +330,8 @@ pub unsafe fn serialize_fmu_state<M: Model>(
     bytes: *mut fmi2Byte,
     size: size_t,
 ) -> fmi2Status {
-    unsafe {
-        call::<M>(c, "fmi2SerializeFMUstate", |i| {
-            let out = slice_mut(bytes as *mut u8, size, "serializedState[]")?;
-            i.serialize_fmu_state(StateHandle::from_ptr(state), out)
-        })
-    }
+    let bytes = bytes as *mut u8;
+    unsafe { ffi::fmu_states::serialize::<Instance<M>>(c, state, bytes, size, &STATE_SHIMS, &D) }
 }
 pub unsafe fn de_serialize_fmu_state<M: Model>(
     c: fmi2Component,
@@ -458,16 +339,8 @@ pub unsafe fn de_serialize_fmu_state<M: Model>(
     size: size_t,
     state: *mut fmi2FMUstate,
 ) -> fmi2Status {
-    unsafe {
-        call::<M>(c, "fmi2DeSerializeFMUstate", |i| {
-            let blob = slice(bytes as *const u8, size, "serializedState[]")?;
-            let slot = out_ptr(state, "FMUstate (fmi2FMUstate*)")?;
-            *slot = i
-                .deserialize_fmu_state(blob, StateHandle::from_ptr(*slot))?
-                .as_ptr();
-            Ok(Fmi2Res::Ok)
-        })
-    }
+    let bytes = bytes as *const u8;
+    unsafe { ffi::fmu_states::deserialize::<Instance<M>>(c, bytes, size, state, &STATE_SHIMS, &D) }
 }
 
 pub unsafe fn get_directional_derivative<M: Model>(
@@ -645,11 +518,14 @@ pub unsafe fn get_string_status<M: Model>(
 /// linked into the same binary: the symbols would clash).
 ///
 /// The functions are also ordinary Rust items, so tests can call
-/// `my_crate::fmi2DoStep(...)` directly through the rlib.
+/// `my_crate::fmi2DoStep(...)` directly through the rlib. All but the four
+/// without an instance argument are forwarders, listed by name and
+/// signature for [`__fmi_forward!`](crate::__fmi_forward), which
+/// `fmi3::export_fmu3!` uses as well.
 #[macro_export]
 macro_rules! export_fmu {
     ($model:ty) => {
-        #[allow(non_snake_case, clippy::missing_safety_doc)]
+        #[allow(non_snake_case, clippy::missing_safety_doc, clippy::too_many_arguments)]
         mod __fmi2_exports {
             use super::*;
             use $crate::libc::{c_char, c_int, size_t};
@@ -664,15 +540,6 @@ macro_rules! export_fmu {
             #[no_mangle]
             pub unsafe extern "C" fn fmi2GetVersion() -> *const c_char {
                 s::get_version()
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi2SetDebugLogging(
-                c: fmi2Component,
-                on: fmi2Boolean,
-                n: size_t,
-                cats: *const fmi2String,
-            ) -> fmi2Status {
-                s::set_debug_logging::<M>(c, on, n, cats)
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2Instantiate(
@@ -690,238 +557,66 @@ macro_rules! export_fmu {
             pub unsafe extern "C" fn fmi2FreeInstance(c: fmi2Component) {
                 s::free_instance::<M>(c)
             }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi2SetupExperiment(
-                c: fmi2Component,
-                tol_defined: fmi2Boolean,
-                tol: fmi2Real,
-                start: fmi2Real,
-                stop_defined: fmi2Boolean,
-                stop: fmi2Real,
-            ) -> fmi2Status {
-                s::setup_experiment::<M>(c, tol_defined, tol, start, stop_defined, stop)
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi2EnterInitializationMode(c: fmi2Component) -> fmi2Status {
-                s::enter_initialization_mode::<M>(c)
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi2ExitInitializationMode(c: fmi2Component) -> fmi2Status {
-                s::exit_initialization_mode::<M>(c)
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi2Terminate(c: fmi2Component) -> fmi2Status {
-                s::terminate::<M>(c)
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi2Reset(c: fmi2Component) -> fmi2Status {
-                s::reset::<M>(c)
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi2GetReal(
-                c: fmi2Component,
-                vr: *const fmi2ValueReference,
-                n: size_t,
-                v: *mut fmi2Real,
-            ) -> fmi2Status {
-                s::get_real::<M>(c, vr, n, v)
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi2GetInteger(
-                c: fmi2Component,
-                vr: *const fmi2ValueReference,
-                n: size_t,
-                v: *mut fmi2Integer,
-            ) -> fmi2Status {
-                s::get_integer::<M>(c, vr, n, v)
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi2GetBoolean(
-                c: fmi2Component,
-                vr: *const fmi2ValueReference,
-                n: size_t,
-                v: *mut fmi2Boolean,
-            ) -> fmi2Status {
-                s::get_boolean::<M>(c, vr, n, v)
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi2GetString(
-                c: fmi2Component,
-                vr: *const fmi2ValueReference,
-                n: size_t,
-                v: *mut fmi2String,
-            ) -> fmi2Status {
-                s::get_string::<M>(c, vr, n, v)
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi2SetReal(
-                c: fmi2Component,
-                vr: *const fmi2ValueReference,
-                n: size_t,
-                v: *const fmi2Real,
-            ) -> fmi2Status {
-                s::set_real::<M>(c, vr, n, v)
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi2SetInteger(
-                c: fmi2Component,
-                vr: *const fmi2ValueReference,
-                n: size_t,
-                v: *const fmi2Integer,
-            ) -> fmi2Status {
-                s::set_integer::<M>(c, vr, n, v)
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi2SetBoolean(
-                c: fmi2Component,
-                vr: *const fmi2ValueReference,
-                n: size_t,
-                v: *const fmi2Boolean,
-            ) -> fmi2Status {
-                s::set_boolean::<M>(c, vr, n, v)
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi2SetString(
-                c: fmi2Component,
-                vr: *const fmi2ValueReference,
-                n: size_t,
-                v: *const fmi2String,
-            ) -> fmi2Status {
-                s::set_string::<M>(c, vr, n, v)
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi2GetFMUstate(
-                c: fmi2Component,
-                st: *mut fmi2FMUstate,
-            ) -> fmi2Status {
-                s::get_fmu_state::<M>(c, st)
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi2SetFMUstate(
-                c: fmi2Component,
-                st: fmi2FMUstate,
-            ) -> fmi2Status {
-                s::set_fmu_state::<M>(c, st)
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi2FreeFMUstate(
-                c: fmi2Component,
-                st: *mut fmi2FMUstate,
-            ) -> fmi2Status {
-                s::free_fmu_state::<M>(c, st)
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi2SerializedFMUstateSize(
-                c: fmi2Component,
-                st: fmi2FMUstate,
-                size: *mut size_t,
-            ) -> fmi2Status {
-                s::serialized_fmu_state_size::<M>(c, st, size)
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi2SerializeFMUstate(
-                c: fmi2Component,
-                st: fmi2FMUstate,
-                b: *mut fmi2Byte,
-                size: size_t,
-            ) -> fmi2Status {
-                s::serialize_fmu_state::<M>(c, st, b, size)
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi2DeSerializeFMUstate(
-                c: fmi2Component,
-                b: *const fmi2Byte,
-                size: size_t,
-                st: *mut fmi2FMUstate,
-            ) -> fmi2Status {
-                s::de_serialize_fmu_state::<M>(c, b, size, st)
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi2GetDirectionalDerivative(
-                c: fmi2Component,
-                u: *const fmi2ValueReference,
-                nu: size_t,
-                k: *const fmi2ValueReference,
-                nk: size_t,
-                dk: *const fmi2Real,
-                du: *mut fmi2Real,
-            ) -> fmi2Status {
-                s::get_directional_derivative::<M>(c, u, nu, k, nk, dk, du)
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi2SetRealInputDerivatives(
-                c: fmi2Component,
-                vr: *const fmi2ValueReference,
-                n: size_t,
-                order: *const fmi2Integer,
-                v: *const fmi2Real,
-            ) -> fmi2Status {
-                s::set_real_input_derivatives::<M>(c, vr, n, order, v)
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi2GetRealOutputDerivatives(
-                c: fmi2Component,
-                vr: *const fmi2ValueReference,
-                n: size_t,
-                order: *const fmi2Integer,
-                v: *mut fmi2Real,
-            ) -> fmi2Status {
-                s::get_real_output_derivatives::<M>(c, vr, n, order, v)
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi2DoStep(
-                c: fmi2Component,
-                t: fmi2Real,
-                h: fmi2Real,
-                no_prior: fmi2Boolean,
-            ) -> fmi2Status {
-                s::do_step::<M>(c, t, h, no_prior)
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi2CancelStep(c: fmi2Component) -> fmi2Status {
-                s::cancel_step::<M>(c)
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi2GetStatus(
-                c: fmi2Component,
-                k: c_int,
-                v: *mut c_int,
-            ) -> fmi2Status {
-                s::get_status::<M>(c, k, v)
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi2GetRealStatus(
-                c: fmi2Component,
-                k: c_int,
-                v: *mut fmi2Real,
-            ) -> fmi2Status {
-                s::get_real_status::<M>(c, k, v)
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi2GetIntegerStatus(
-                c: fmi2Component,
-                k: c_int,
-                v: *mut fmi2Integer,
-            ) -> fmi2Status {
-                s::get_integer_status::<M>(c, k, v)
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi2GetBooleanStatus(
-                c: fmi2Component,
-                k: c_int,
-                v: *mut fmi2Boolean,
-            ) -> fmi2Status {
-                s::get_boolean_status::<M>(c, k, v)
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi2GetStringStatus(
-                c: fmi2Component,
-                k: c_int,
-                v: *mut fmi2String,
-            ) -> fmi2Status {
-                s::get_string_status::<M>(c, k, v)
+
+            $crate::__fmi_forward! { s, M, fmi2Component, fmi2Status;
+                fmi2SetDebugLogging(on: fmi2Boolean, n: size_t, cats: *const fmi2String) => set_debug_logging;
+                fmi2SetupExperiment(
+                    tol_defined: fmi2Boolean, tol: fmi2Real, start: fmi2Real,
+                    stop_defined: fmi2Boolean, stop: fmi2Real
+                ) => setup_experiment;
+                fmi2EnterInitializationMode() => enter_initialization_mode;
+                fmi2ExitInitializationMode() => exit_initialization_mode;
+                fmi2Terminate() => terminate;
+                fmi2Reset() => reset;
+                fmi2GetReal(vr: *const fmi2ValueReference, n: size_t, v: *mut fmi2Real) => get_real;
+                fmi2GetInteger(vr: *const fmi2ValueReference, n: size_t, v: *mut fmi2Integer) => get_integer;
+                fmi2GetBoolean(vr: *const fmi2ValueReference, n: size_t, v: *mut fmi2Boolean) => get_boolean;
+                fmi2GetString(vr: *const fmi2ValueReference, n: size_t, v: *mut fmi2String) => get_string;
+                fmi2SetReal(vr: *const fmi2ValueReference, n: size_t, v: *const fmi2Real) => set_real;
+                fmi2SetInteger(vr: *const fmi2ValueReference, n: size_t, v: *const fmi2Integer) => set_integer;
+                fmi2SetBoolean(vr: *const fmi2ValueReference, n: size_t, v: *const fmi2Boolean) => set_boolean;
+                fmi2SetString(vr: *const fmi2ValueReference, n: size_t, v: *const fmi2String) => set_string;
+                fmi2GetFMUstate(st: *mut fmi2FMUstate) => get_fmu_state;
+                fmi2SetFMUstate(st: fmi2FMUstate) => set_fmu_state;
+                fmi2FreeFMUstate(st: *mut fmi2FMUstate) => free_fmu_state;
+                fmi2SerializedFMUstateSize(st: fmi2FMUstate, size: *mut size_t) => serialized_fmu_state_size;
+                fmi2SerializeFMUstate(st: fmi2FMUstate, b: *mut fmi2Byte, size: size_t) => serialize_fmu_state;
+                fmi2DeSerializeFMUstate(b: *const fmi2Byte, size: size_t, st: *mut fmi2FMUstate) => de_serialize_fmu_state;
+                fmi2GetDirectionalDerivative(
+                    u: *const fmi2ValueReference, nu: size_t, k: *const fmi2ValueReference, nk: size_t,
+                    dk: *const fmi2Real, du: *mut fmi2Real
+                ) => get_directional_derivative;
+                fmi2SetRealInputDerivatives(
+                    vr: *const fmi2ValueReference, n: size_t, order: *const fmi2Integer, v: *const fmi2Real
+                ) => set_real_input_derivatives;
+                fmi2GetRealOutputDerivatives(
+                    vr: *const fmi2ValueReference, n: size_t, order: *const fmi2Integer, v: *mut fmi2Real
+                ) => get_real_output_derivatives;
+                fmi2DoStep(t: fmi2Real, h: fmi2Real, no_prior: fmi2Boolean) => do_step;
+                fmi2CancelStep() => cancel_step;
+                fmi2GetStatus(k: c_int, v: *mut c_int) => get_status;
+                fmi2GetRealStatus(k: c_int, v: *mut fmi2Real) => get_real_status;
+                fmi2GetIntegerStatus(k: c_int, v: *mut fmi2Integer) => get_integer_status;
+                fmi2GetBooleanStatus(k: c_int, v: *mut fmi2Boolean) => get_boolean_status;
+                fmi2GetStringStatus(k: c_int, v: *mut fmi2String) => get_string_status;
             }
         }
         pub use __fmi2_exports::*;
     };
+}
+
+/// Exported functions that hand their arguments, after the instance, to
+/// the shim of the same arguments in the module `$s` (used by
+/// [`export_fmu!`] and `fmi3::export_fmu3!`): `$inst` is the standard's
+/// instance type, `$status` its status.
+#[doc(hidden)]
+#[macro_export]
+macro_rules! __fmi_forward {
+    ($s:ident, $m:ty, $inst:ty, $status:ty;
+     $( $name:ident ( $($arg:ident : $t:ty),* ) => $shim:ident; )*) => {$(
+        #[no_mangle]
+        pub unsafe extern "C" fn $name(c: $inst, $($arg: $t),*) -> $status {
+            $s::$shim::<$m>(c, $($arg),*)
+        }
+    )*};
 }
