@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="Mechanoreception" guid="{0779adfa-e593-5716-9ad7-dd65f5331886}" description="Pressure-only proprioception and contact sensing for an antagonistic-bellows soft gripper" author="mechanoreception project" version="0.1.0" generationTool="mechanoreception-fmu 0.1.0 (Rust fmi2 layer)" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="Mechanoreception" guid="{e6b3d3b0-151d-562a-99b1-db9cb2093eea}" description="Pressure-only proprioception and contact sensing for an antagonistic-bellows soft gripper" author="mechanoreception project" version="0.1.0" generationTool="mechanoreception-fmu 0.1.0 (Rust fmi2 layer)" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="Mechanoreception" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="Pa">
@@ -124,7 +124,7 @@
     <ScalarVariable name="F_e_sigma" valueReference="21" description="1-sigma uncertainty of F_e: observer.sigma_model, the sensor noise through the observer at its present gain, and the lag of a transient not yet caught up" causality="output" variability="continuous">
       <Real unit="N"/>
     </ScalarVariable>
-    <ScalarVariable name="at_stop" valueReference="22" description="The slider is at (or bouncing on) an end stop: y within stop.band of stop.y_min or stop.y_max, or was less than stop.hold ago. The stop&apos;s force is not reported: F_e is 0 during the impact and bounces; resting on the stop, F_e is the bound a one-way stop leaves (at most 0 at the upper stop, at least 0 at the lower); no contact is declared" causality="output" variability="discrete">
+    <ScalarVariable name="at_stop" valueReference="22" description="The slider is at (or bouncing on) an end stop: y within stop.band of stop.y_min or stop.y_max, or was less than stop.hold ago. The stop&apos;s force is not reported: F_e is the external force alone, held from before the arrival through impacts and a loaded stop, followed where the one-way stop leaves it observable (at most 0 at the upper stop, at least 0 at the lower); F_e_sigma grows by stop.drift per second while it is held; no contact is declared" causality="output" variability="discrete">
       <Boolean/>
     </ScalarVariable>
     <ScalarVariable name="p_atm" valueReference="100" description="Atmospheric pressure, added to gauge inputs (ERRATA 5)" causality="parameter" variability="tunable">
@@ -348,6 +348,9 @@
     </ScalarVariable>
     <ScalarVariable name="stop.hold" valueReference="1003" description="How long the stop state outlasts the band (the ringing after an impact)" causality="parameter" variability="tunable">
       <Real unit="s" displayUnit="ms" min="0" start="0.05"/>
+    </ScalarVariable>
+    <ScalarVariable name="stop.drift" valueReference="1004" description="How fast the external force may change unobserved at an end stop: the sigma of the estimate held there grows by this much per second" causality="parameter" variability="tunable">
+      <Real unit="N/s" min="0" start="2"/>
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>

@@ -207,6 +207,9 @@ pub struct mech_stop_params {
     pub band: f64,
     /// How long the stop state outlasts the band (ringing), s.
     pub hold: f64,
+    /// How fast the external force may change unobserved at a stop, N/s: the
+    /// sigma of the estimate held there grows by this much per second.
+    pub drift: f64,
 }
 
 /// Detection thresholds (`detect.*`).
@@ -346,9 +349,10 @@ pub struct mech_output {
     pub leak_suspected: bool,
     /// The sample was rejected (last output repeated) or y was beyond the linkage's reach.
     pub sensor_fault: bool,
-    /// The slider is at (or bouncing on) an end stop: F_e is 0 during the
-    /// impact and bounces, and at most 0 (upper stop) or at least 0 (lower)
-    /// while resting on it; no contact is declared.
+    /// The slider is at (or bouncing on) an end stop: F_e is the external
+    /// force alone, estimated from the force before arrival and the one-sided
+    /// bound the stop leaves (at most 0 at the upper stop, at least 0 at the
+    /// lower), F_e_sigma grows with the time spent there; no contact is declared.
     pub at_stop: bool,
 }
 

@@ -387,6 +387,11 @@ typedef struct mech_stop_params {
    * How long the stop state outlasts the band (ringing), s.
    */
   double hold;
+  /**
+   * How fast the external force may change unobserved at a stop, N/s: the
+   * sigma of the estimate held there grows by this much per second.
+   */
+  double drift;
 } mech_stop_params;
 
 /**
@@ -557,9 +562,10 @@ typedef struct mech_output {
    */
   bool sensor_fault;
   /**
-   * The slider is at (or bouncing on) an end stop: F_e is 0 during the
-   * impact and bounces, and at most 0 (upper stop) or at least 0 (lower)
-   * while resting on it; no contact is declared.
+   * The slider is at (or bouncing on) an end stop: F_e is the external
+   * force alone, estimated from the force before arrival and the one-sided
+   * bound the stop leaves (at most 0 at the upper stop, at least 0 at the
+   * lower), F_e_sigma grows with the time spent there; no contact is declared.
    */
   bool at_stop;
 } mech_output;

@@ -287,6 +287,9 @@ macro_rules! for_each_param {
                 hold: Real = 0.05;
                     1003, Tunable, "s", "ms", [non_negative], "",
                     "How long the stop state outlasts the band (the ringing after an impact)";
+                drift: Real = 2.0;
+                    1004, Tunable, "N/s", "", [non_negative], "",
+                    "How fast the external force may change unobserved at an end stop: the sigma of the estimate held there grows by this much per second";
             }
         }
     };

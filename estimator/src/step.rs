@@ -17,9 +17,10 @@
 //!    mode fused with the active chamber's Boyle estimate ([`crate::passive`]);
 //! 4. ŷ and ẏ from the tracking loop ([`crate::filter`]);
 //! 5. θ from the inverse of A7, θ̇ = ẏ / (∂y/∂θ) (A11);
-//! 6. the end stops ([`crate::stop`]): at a stop the observer restarts from 0;
-//! 7. the momentum observer (Eq. 27–34, ERRATA 9–10), its gain scheduled on
+//! 6. the momentum observer (Eq. 27–34, ERRATA 9–10), its gain scheduled on
 //!    transients ([`crate::observer`]), gives F_e and its 1-σ uncertainty;
+//! 7. the end stops ([`crate::stop`]): at a stop the external force alone is
+//!    estimated from the one-sided bound the stop leaves (S1–S5);
 use crate::detection::ContactEvent;
 use crate::error::{err, ParamError};
 use crate::faults::{ChannelLimits, JUMP_SIGMAS};
@@ -489,10 +490,11 @@ fn linkage_pose<T: Real>(
     }
 }
 
-/// Stages 6–7: the end stops ([`crate::stop`]; at a stop the observer
-/// restarts from 0, since the stop's force is not the object's) and the
-/// momentum observer (Eq. 27–34, ERRATA 9–10), its gain scheduled on
-/// transients, giving F_e (Eq. 34) and its 1-σ uncertainty.
+/// Stages 6–7: the momentum observer (Eq. 27–34, ERRATA 9–10), its gain
+/// scheduled on transients, giving F_e (Eq. 34) and its 1-σ uncertainty, and
+/// the end stops ([`crate::stop`]): at a stop the observer runs on, but what
+/// is reported is the stop's estimate of the external force alone (S1–S5),
+/// since the stop's own force is not the object's.
 #[inline(always)]
 #[allow(non_snake_case)]
 fn contact_force<T: Real>(
@@ -511,14 +513,9 @@ fn contact_force<T: Real>(
     let spring = prm.spring();
     let beta = observer::beta_at(l, &spring, f_a, y, pose, k.theta_dot, a.input.gravity_dir);
     let momentum = pose.mass(l) * k.theta_dot;
-    let was_at_stop = s.stop.at_stop;
-    let at_stop = s.stop.update(y, dt, &prm.stop);
-    let resting = s.stop.resting(&prm.stop, dt);
     let dx_dtheta = pose.dx_dtheta(l);
     let scale = c::<T>(observer::CONTACT_FINGERS) * dx_dtheta;
-    if (at_stop && !resting) || (was_at_stop && !at_stop) {
-        s.observer.clear(momentum, beta);
-    } else if k.clamped {
+    if k.clamped {
         s.observer.hold(momentum, beta);
     } else {
         s.observer.update_adaptive(
@@ -531,16 +528,22 @@ fn contact_force<T: Real>(
             &a.gains.observer,
         );
     }
-    let F_e = s
-        .stop
-        .object_force(observer::contact_force(s.observer.r, dx_dtheta), resting);
-    let sigma_r = if at_stop && !resting {
-        T::zero()
+    let f_obs = observer::contact_force(s.observer.r, dx_dtheta);
+    let sigma_r = s.observer.sigma_residual() / scale.abs();
+    let sigma_model = prm.observer.sigma_model;
+    let var_obs = sigma_r * sigma_r + sigma_model * sigma_model;
+    let was_at_stop = s.stop.at_stop;
+    let at_stop = s.stop.update(y, dt, &prm.stop);
+    if at_stop && !was_at_stop {
+        // S2: what pushed the slider here is the last estimate off the stop.
+        s.stop.arrive(s.last.F_e, s.last.F_e_sigma);
+    }
+    let (F_e, F_e_sigma) = if at_stop {
+        let f = s.stop.track(f_obs, var_obs, sigma_model, dt, &prm.stop);
+        (f.force, f.sigma)
     } else {
-        s.observer.sigma_residual() / scale.abs()
+        (f_obs, var_obs.sqrt())
     };
-    let F_e_sigma =
-        (sigma_r * sigma_r + prm.observer.sigma_model * prm.observer.sigma_model).sqrt();
     Force {
         F_e,
         F_e_sigma,
