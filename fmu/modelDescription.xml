@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="Mechanoreception" guid="{e6b3d3b0-151d-562a-99b1-db9cb2093eea}" description="Pressure-only proprioception and contact sensing for an antagonistic-bellows soft gripper" author="mechanoreception project" version="0.1.0" generationTool="mechanoreception-fmu 0.1.0 (Rust fmi2 layer)" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="Mechanoreception" guid="{d0753d6a-f9fc-552a-8f10-3d84cab9e76c}" description="Pressure-only proprioception and contact sensing for an antagonistic-bellows soft gripper" author="mechanoreception project" version="0.1.0" generationTool="mechanoreception-fmu 0.1.0 (Rust fmi2 layer)" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="Mechanoreception" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="Pa">
@@ -62,6 +62,9 @@
     <Unit name="m2/m">
       <BaseUnit m="1"/>
       <DisplayUnit name="mm2/mm" factor="1000"/>
+    </Unit>
+    <Unit name="N.s/m">
+      <BaseUnit kg="1" s="-1"/>
     </Unit>
   </UnitDefinitions>
   <LogCategories>
@@ -351,6 +354,9 @@
     </ScalarVariable>
     <ScalarVariable name="stop.drift" valueReference="1004" description="How fast the external force may change unobserved at an end stop: the sigma of the estimate held there grows by this much per second" causality="parameter" variability="tunable">
       <Real unit="N/s" min="0" start="2"/>
+    </ScalarVariable>
+    <ScalarVariable name="stop.sigma_speed" valueReference="1005" description="At an end stop, the observer&apos;s error per m/s of slider speed (friction it does not model): its estimate is weighted by it there" causality="parameter" variability="tunable">
+      <Real unit="N.s/m" min="0" start="6"/>
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>

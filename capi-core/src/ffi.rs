@@ -210,6 +210,8 @@ pub struct mech_stop_params {
     /// How fast the external force may change unobserved at a stop, N/s: the
     /// sigma of the estimate held there grows by this much per second.
     pub drift: f64,
+    /// At a stop, the observer's error per m/s of slider speed, N s/m.
+    pub sigma_speed: f64,
 }
 
 /// Detection thresholds (`detect.*`).

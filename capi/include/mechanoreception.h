@@ -392,6 +392,10 @@ typedef struct mech_stop_params {
    * sigma of the estimate held there grows by this much per second.
    */
   double drift;
+  /**
+   * At a stop, the observer's error per m/s of slider speed, N s/m.
+   */
+  double sigma_speed;
 } mech_stop_params;
 
 /**

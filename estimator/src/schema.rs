@@ -290,6 +290,9 @@ macro_rules! for_each_param {
                 drift: Real = 2.0;
                     1004, Tunable, "N/s", "", [non_negative], "",
                     "How fast the external force may change unobserved at an end stop: the sigma of the estimate held there grows by this much per second";
+                sigma_speed: Real = 6.0;
+                    1005, Tunable, "N.s/m", "", [non_negative], "",
+                    "At an end stop, the observer's error per m/s of slider speed (friction it does not model): its estimate is weighted by it there";
             }
         }
     };

@@ -515,6 +515,7 @@ fn contact_force<T: Real>(
     let momentum = pose.mass(l) * k.theta_dot;
     let dx_dtheta = pose.dx_dtheta(l);
     let scale = c::<T>(observer::CONTACT_FINGERS) * dx_dtheta;
+    let noise_level = s.observer.innovation.var;
     if k.clamped {
         s.observer.hold(momentum, beta);
     } else {
@@ -534,12 +535,25 @@ fn contact_force<T: Real>(
     let var_obs = sigma_r * sigma_r + sigma_model * sigma_model;
     let was_at_stop = s.stop.at_stop;
     let at_stop = s.stop.update(y, dt, &prm.stop);
-    if at_stop && !was_at_stop {
-        // S2: what pushed the slider here is the last estimate off the stop.
-        s.stop.arrive(s.last.F_e, s.last.F_e_sigma);
-    }
     let (F_e, F_e_sigma) = if at_stop {
-        let f = s.stop.track(f_obs, var_obs, sigma_model, dt, &prm.stop);
+        // S2, S4: the observer's error in fast motion (crate::stop).
+        let speed = prm.stop.sigma_speed * k.y_dot;
+        if !was_at_stop {
+            // S2: what pushed the slider here is the last estimate off the stop.
+            let sigma = s.last.F_e_sigma;
+            s.stop.arrive(s.last.F_e, (sigma * sigma + speed * speed).sqrt());
+        }
+        let f = if k.clamped || crate::stop::StopMonitor::beyond(y, &prm.stop) {
+            s.stop.hold(dt, &prm.stop)
+        } else {
+            s.stop.track(f_obs, var_obs + speed * speed, sigma_model, dt, &prm.stop)
+        };
+        if f.censored {
+            // S6: the stop's load stays out of the observer's memory.
+            s.observer.r = f.force * scale;
+            s.observer.innovation.mean = T::zero();
+            s.observer.innovation.var = noise_level;
+        }
         (f.force, f.sigma)
     } else {
         (f_obs, var_obs.sqrt())

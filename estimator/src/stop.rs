@@ -41,40 +41,54 @@
 //! censored, since the stop's load could have made it):
 //!
 //! ```text
-//! arrival:  F̂ = min(0, F_e⁻),  P = σ_F⁻²                    (S2)
-//! predict:  √P ← √P + r T,  r = stop.drift                   (S3)
-//! e = f_obs − F̂,  R = σ_obs² + σ_model²
-//! accept if ŷ is out of the band, or e ≤ n √(P + R):          (S4)
+//! arrival:  P = σ_F⁻² + (c_v ẏ)²,  F̂ = min(0, F_e⁻) if |F_e⁻| > 2 √P, else 0   (S2)
+//! predict:  √P ← √P + r T,  r = stop.drift                                    (S3)
+//! e = f_obs − F̂,  R = σ_obs² + σ_model² + (c_v ẏ)²,  c_v = stop.sigma_speed
+//! censored if ŷ is in the band and e > 3 √(P + R); otherwise, if |e| > 2 √(P + R):   (S4)
 //!           K = P / (P + R),  F̂ ← F̂ + K e,  P ← max((1 − K) P, σ_model²)
-//! report:   F_e = min(0, F̂, f_obs),  σ_F = √P  (√R where f_obs is the least)   (S5)
+//! report:   F_e = min(0, F̂),  σ_F = √P                                        (S5)
 //! ```
 //!
-//! (mirrored at the lower stop: max instead of min, −e in the test). R is
-//! the observer's whole σ, with the lag of a transient it has not caught up
-//! yet: right after an impact f_obs still holds the stop's decaying force,
-//! R is large and the update moves F̂ little. P is kept at least σ_model²:
-//! f_obs's samples are correlated over the observer's time constant, and
-//! the model's error is common to all of them, so counting each as a fresh
-//! measurement would make F̂ overconfident and slow. The reported F_e never
-//! leaves the bound (S1). F_e⁻ and σ_F⁻ are the
-//! estimate and its σ of the sample before arrival: what pushed the slider
-//! there (about 0 after a contact loss or when the
-//! actuator drove it, the hand's force when a hand squeezed it). σ_obs is the
-//! observer's own residual σ ([`crate::observer`]), n = [`GATE_SIGMAS`].
+//! (mirrored at the lower stop: max instead of min, −e in the censoring
+//! test). F_e⁻ and σ_F⁻ are the estimate and its σ of the sample before
+//! arrival: what pushed the slider there (about 0 after a contact loss or
+//! when the actuator drove it, the hand's force when a hand squeezed it).
+//! σ_obs is the observer's own residual σ ([`crate::observer`]), with the
+//! lag of a transient it has not caught up yet.
 //!
-//! - An impact or a loaded stop makes f_obs jump far above F̂ (S4 rejects
-//!   it): F̂ is held and only its variance grows (S3), the external force
-//!   being able to change unobserved only while the bound is not tight.
-//! - Where f_obs falls below F̂ the bound is tight: the external force is at
-//!   most f_obs, and the filter follows it (a hand squeezing harder).
-//! - With ŷ out of the band the slider is clear of the stop by more than ŷ's
-//!   error, so f_obs is the external force alone and is taken both ways:
-//!   the flights between bounces, and a hand letting go (the slider leaves).
+//! - An impact or a loaded stop makes f_obs jump far above F̂ in the band:
+//!   it is censored, F̂ is held and only its variance grows (S3), the
+//!   external force being able to change unobserved only while the bound is
+//!   not tight.
+//! - Where f_obs falls clearly below F̂ the bound is tight (a hand squeezing
+//!   harder), and out of the band the slider is clear of the stop by more
+//!   than ŷ's error, so f_obs is the external force alone both ways (a hand
+//!   letting go, the flights between bounces): F̂ is updated.
+//! - Only evidence beyond 2 √(P + R) changes F̂. The observer trails the
+//!   force in fast motion (the slider's friction and the bellows' damping,
+//!   which the model leaves out: −4.1 N against the hand's −3 N at
+//!   0.17 m/s on the plant, −0.7 N against 0 at 0.12 m/s after a contact
+//!   loss), and the slider arrives fast and bounces. That error is a bias,
+//!   not noise: a filter that averaged it in read −0.5 N through the
+//!   bounces after every contact loss (whole-run p99 0.75 N against the
+//!   0.6 N of the issue on the legacy plant). `stop.sigma_speed` puts it into
+//!   R and P, so an estimate taken at speed is weighed as what it is.
 //! - A held F̂ that f_obs keeps contradicting is given up once P has grown
 //!   so much that the gate admits f_obs: F̂ is a belief that ages honestly.
+//!   The price of the evidence threshold is paid at a release: the hand
+//!   lets go, the slider leaves the stop at 0.3 m/s and the held −3 N stays
+//!   until the motion slows (2.96 N of error 15 ms after the release on the
+//!   plant, with σ_F = 1.3 N by then).
 //!
-//! The observer itself runs on through the stop (its gain rises on the
-//! impact as on any transient), so it has caught up when the slider leaves.
+//! The observer itself runs on through the stop, but a censored sample is
+//! kept out of its memory (S6): its residual is set to the reported F_e
+//! (times 2 ∂x/∂θ, Eq. 34), its mean innovation to 0 and its noise level V
+//! back to what it was before the sample. Otherwise the impact's impulse
+//! would linger in the residual (its time constant 1/K_O) and be read as
+//! object force in the flight after a bounce, and a stop carrying a load
+//! for seconds would inflate V as a transient that never ends. When the
+//! slider leaves, the first innovations are the change the stop hid (a hand
+//! that let go), and the gain rises at once to follow it.
 //!
 //! The band must exceed the worst error of ŷ near the stop (the Fig. 12
 //! displacement error is 0.23 mm at most on the simulated gripper) and stay
@@ -86,6 +100,10 @@ use serde::{Deserialize, Serialize};
 /// than 3 σ on the stop's side of F̂ is taken for the stop's load (noise
 /// passes the gate 99.9 % of the time).
 pub const GATE_SIGMAS: f64 = 3.0;
+
+/// Evidence threshold of (S4), in standard deviations of the innovation: an
+/// f_obs within 2 σ of F̂ leaves F̂ as it is.
+pub const EVIDENCE_SIGMAS: f64 = 2.0;
 
 /// End-stop parameters (`stop.*`).
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
@@ -116,6 +134,14 @@ pub struct StopParams<T> {
     /// by 1 N within 0.17 s, one contradicted by a stop's load of 5 N within
     /// 0.8 s.
     pub drift: T,
+    /// The observer's error per m/s of slider speed while at a stop, N s/m
+    /// (S4, R): the friction of the slider and the bellows' damping, which
+    /// the model leaves out, make the estimate trail the force in fast
+    /// motion, and at the stop the slider arrives fast and bounces. Default
+    /// 6 N s/m: the estimate read −4.1 N against the hand's −3 N at
+    /// 0.17 m/s, and −0.7 N against 0 at 0.12 m/s before the stop after a
+    /// contact loss (the realistic and the legacy plant, Fig. 17 and 18).
+    pub sigma_speed: T,
 }
 
 /// Whether the slider is at a stop, with the hold-off after it left the band,
@@ -143,6 +169,9 @@ pub struct StopForce<T> {
     pub force: T,
     /// Its 1-σ uncertainty, N.
     pub sigma: T,
+    /// The observer's estimate was censored as the stop's load (S4): it is
+    /// to be kept out of the observer's memory (S6).
+    pub censored: bool,
 }
 
 impl<T: Real> StopMonitor<T> {
@@ -150,7 +179,12 @@ impl<T: Real> StopMonitor<T> {
     /// 1-σ uncertainty `sigma` (N) of the sample before: what pushed the
     /// slider onto the stop, without the part a stop of this side rules out.
     pub fn arrive(&mut self, f: T, sigma: T) {
-        self.force = self.one_sided(f);
+        // An estimate within 2 σ of 0 does not show that anything pushed:
+        // the actuator drove the slider here (or the fingers closed after a
+        // contact loss), and the observer's error in the fast approach is
+        // what made it differ from 0.
+        let shown = f.abs() > c::<T>(2.0) * sigma;
+        self.force = if shown { self.one_sided(f) } else { T::zero() };
         self.var = sigma * sigma;
     }
 
@@ -174,9 +208,14 @@ impl<T: Real> StopMonitor<T> {
         let e = f_obs - self.force;
         let towards_stop = if self.upper { e } else { -e };
         let total = self.var + var_obs;
-        if total > T::zero()
-            && (!self.in_band || towards_stop <= c::<T>(GATE_SIGMAS) * total.sqrt())
-        {
+        // In the band a load of the stop's could have made an f_obs on its
+        // side: it is censored. Otherwise f_obs is the external force with
+        // the observer's error, and the belief is changed by evidence beyond
+        // that error, not by the error itself: in the fast approach and the
+        // bounces the error is a bias (the friction the model leaves out),
+        // not noise, and averaging would keep it.
+        let censored = self.in_band && towards_stop > c::<T>(GATE_SIGMAS) * total.sqrt();
+        if !censored && total > T::zero() && e.abs() > c::<T>(EVIDENCE_SIGMAS) * total.sqrt() {
             let k = self.var / total;
             self.force += k * e;
             self.var -= k * self.var;
@@ -185,19 +224,30 @@ impl<T: Real> StopMonitor<T> {
                 self.var = floor;
             }
         }
-        let held = self.one_sided(self.force);
-        let bound = self.one_sided(f_obs);
-        if (self.upper && bound < held) || (!self.upper && bound > held) {
-            StopForce {
-                force: bound,
-                sigma: var_obs.sqrt(),
-            }
-        } else {
-            StopForce {
-                force: held,
-                sigma: self.var.sqrt(),
-            }
+        StopForce {
+            force: self.one_sided(self.force),
+            sigma: self.var.sqrt(),
+            censored,
         }
+    }
+
+    /// One sample at the stop without a usable estimate (S3, S5): θ was
+    /// clamped at the linkage's reach, or ŷ is beyond the stop by more than
+    /// the band, which no real slider is (the model is off there, as on an
+    /// uncalibrated gripper): F̂ is held and its variance grows.
+    pub fn hold(&mut self, dt: T, p: &StopParams<T>) -> StopForce<T> {
+        let sd = self.var.sqrt() + p.drift * dt;
+        self.var = sd * sd;
+        StopForce {
+            force: self.one_sided(self.force),
+            sigma: sd,
+            censored: true,
+        }
+    }
+
+    /// ŷ (m) is beyond a stroke limit by more than the band.
+    pub fn beyond(y: T, p: &StopParams<T>) -> bool {
+        y > p.y_max + p.band || y < p.y_min - p.band
     }
 
     /// Feeds the sample's ŷ (m) after `dt` (s); returns whether the slider is at a stop.
@@ -275,11 +325,12 @@ mod tests {
         assert_eq!(lo.force, 0.4);
     }
 
-    /// S1, S5: whatever the observer says, the reported force never leaves
-    /// the side of the bound the stop allows (≤ min(0, f_obs) at the upper
-    /// stop, ≥ max(0, f_obs) at the lower), in or out of the band.
+    /// S1, S4, S5: whatever the observer says, the reported force never
+    /// leaves the side the stop allows (≤ 0 at the upper stop, ≥ 0 at the
+    /// lower), and a censored sample (in the band, beyond the gate on the
+    /// stop's side) never moves it.
     #[test]
-    fn the_one_sided_bound_is_never_violated() {
+    fn the_one_sided_bound_is_never_violated_nor_moved_by_a_load() {
         let p = StopParams::default();
         let mut noise = Noise(3);
         for upper in [true, false] {
@@ -287,45 +338,54 @@ mod tests {
             let (y_in, y_out) = if upper { (9.8e-3, 9.0e-3) } else { (-14.8e-3, -14.0e-3) };
             m.update(y_in, DT, &p);
             m.arrive(2.0 * noise.gauss(), 0.2);
+            let mut censored = 0;
             for k in 0..5000 {
                 m.update(if k % 7 < 5 { y_in } else { y_out }, DT, &p);
-                let f_obs = 3.0 * noise.gauss() + if k % 200 < 20 { 30.0 } else { 0.0 };
+                let load = if k % 200 < 20 { 30.0 } else { 0.0 };
+                let f_obs = 3.0 * noise.gauss() + if upper { load } else { -load };
+                let before = m.force;
                 let out = m.track(f_obs, 0.01, 0.05, DT, &p);
-                let bound = if upper { f_obs.min(0.0) } else { f_obs.max(0.0) };
                 if upper {
-                    assert!(out.force <= bound, "upper, sample {k}: {} > {bound}", out.force);
+                    assert!(out.force <= 0.0, "upper, sample {k}: {}", out.force);
                 } else {
-                    assert!(out.force >= bound, "lower, sample {k}: {} < {bound}", out.force);
+                    assert!(out.force >= 0.0, "lower, sample {k}: {}", out.force);
+                }
+                if out.censored {
+                    censored += 1;
+                    assert!(m.in_band && m.force == before, "sample {k}");
                 }
                 assert!(out.sigma.is_finite() && out.sigma > 0.0);
             }
+            assert!(censored > 0, "the loads were never censored");
         }
     }
 
-    /// S4: a tight bound is followed (a hand squeezing harder against the
-    /// stop: f_obs below the hold is the external force), and out of the
-    /// band f_obs is taken both ways (the hand lets go and the slider leaves).
+    /// S4: a significant drop below the hold is followed (a hand squeezing
+    /// harder against the stop), a rise towards the stop's side in the band
+    /// is censored (a load could have made it), and out of the band the same
+    /// rise is followed (the hand let go and the slider left the stop).
     #[test]
     fn a_tight_bound_is_followed_and_out_of_the_band_both_ways() {
         let (mut m, p) = arrived_upper(-1.0, 0.1);
         let var_obs = 0.05f64 * 0.05 + 0.05 * 0.05;
+        // What S4 leaves unresolved: 2 √(P + R), with P at least σ_model².
+        let evidence = EVIDENCE_SIGMAS * (0.05f64 * 0.05 + var_obs).sqrt();
         let mut out = m.track(-1.0, var_obs, 0.05, DT, &p);
         for _ in 0..20 {
             out = m.track(-2.5, var_obs, 0.05, DT, &p);
         }
-        assert_eq!(out.force, -2.5);
-        // Let go while still in the band: f_obs = 0 is 2.5 N on the stop's
-        // side, as a load would be, and is not taken...
+        assert!((out.force + 2.5).abs() <= evidence, "{}", out.force);
+        let held = out.force;
         for _ in 0..5 {
             out = m.track(0.0, var_obs, 0.05, DT, &p);
+            assert!(out.censored);
         }
-        assert!(out.force < -2.4, "{}", out.force);
-        // ...until ŷ leaves the band: the stop carries nothing there.
+        assert_eq!(out.force, held);
         m.update(9.0e-3, DT, &p);
         for _ in 0..10 {
             out = m.track(0.0, var_obs, 0.05, DT, &p);
         }
-        assert!(out.force.abs() < 0.05, "{}", out.force);
+        assert!(out.force.abs() <= evidence, "{}", out.force);
     }
 
     /// S3–S4: a held estimate that f_obs contradicts by `e` on the stop's
@@ -349,7 +409,23 @@ mod tests {
         }
         let t = given_up.expect("never given up");
         assert!((t - t_gate).abs() <= 2.0 * DT, "given up after {t} s, gate opens at {t_gate} s");
-        assert!((m.force + 3.0).abs() < 0.01, "{}", m.force);
+        let evidence = EVIDENCE_SIGMAS * (m.var + var_obs).sqrt();
+        assert!((m.force + 3.0).abs() <= evidence, "{} (evidence {evidence})", m.force);
+    }
+
+    /// Beyond the stop by more than the band (an uncalibrated gripper's ŷ)
+    /// there is no evidence: `hold` keeps F̂ and grows σ by the drift.
+    #[test]
+    fn beyond_the_stop_the_estimate_is_held() {
+        let (mut m, p) = arrived_upper(-2.0, 0.1);
+        assert!(!StopMonitor::beyond(p.y_max + 0.4e-3, &p));
+        assert!(StopMonitor::beyond(p.y_max + 0.6e-3, &p) && StopMonitor::beyond(p.y_min - 0.6e-3, &p));
+        let mut out = m.hold(DT, &p);
+        for _ in 1..100 {
+            out = m.hold(DT, &p);
+        }
+        assert_eq!(out.force, -2.0);
+        assert!((out.sigma - (0.1 + p.drift * 0.1)).abs() < 1e-9, "{}", out.sigma);
     }
 
     #[test]

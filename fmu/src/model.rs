@@ -104,6 +104,12 @@ const M2_PER_M: Unit = Unit {
     ..u("m2/m", 0, 1, 0)
 };
 
+/// Unit of the stop's speed term `stop.sigma_speed` (N per m/s).
+const N_S_PER_M: Unit = Unit {
+    display: NO_DISPLAY,
+    ..u("N.s/m", 1, 0, -1)
+};
+
 const UNITS: &[Unit] = &[
     units::PA,
     units::M,
@@ -122,6 +128,7 @@ const UNITS: &[Unit] = &[
     N_PER_M5,
     PA_PER_S,
     M2_PER_M,
+    N_S_PER_M,
 ];
 
 const DOCUMENTATION: &str = "\

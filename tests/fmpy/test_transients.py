@@ -95,6 +95,43 @@ def test_stop_impact_stays_under_the_force_bound(runs):
     assert np.all(r["est.F_e"][stop] <= 0.0)
 
 
+def hand_steps(sc):
+    """The instants the hand's force F_push steps (each phase's start and end)."""
+    return sorted({t for _, t0, t1 in sc.phases for t in (t0, t1)})
+
+
+def test_passive_squeeze_onto_the_stop(runs):
+    """Fig. 17 at y = 6 mm on the realistic plant: the hand's 3 N squeeze
+    drives the slider into the upper stop's band, where it bounces and then
+    rests. The estimate there is the hand's force, not the stop's nor 0
+    (before the stop work it read 0 for most of the squeeze): at least half
+    of the squeeze at the stop lies within the issue's p99 bound, and F_e at
+    the upper stop is never above 0, the one-sided bound a stop that only
+    pushes leaves."""
+    sc, r, _ = runs("passive_y6")
+    stop = r["est.at_stop"].astype(bool)
+    t0, t1 = sc.phases[0][1], sc.phases[0][2]
+    squeeze = (r.t >= t0 + T["onset_latency"]) & (r.t < t1)
+    # The scenario really puts the slider at the stop during the squeeze.
+    assert stop[squeeze].mean() > 0.5, stop[squeeze].mean()
+    e = np.abs(r["est.F_e"] - M.mean_finger_force(r))
+    assert np.median(e[squeeze & stop]) <= T["F_p99"], float(np.median(e[squeeze & stop]))
+    assert np.all(r["est.F_e"][stop & (r["est.y"] > 0.0)] <= 0.0)
+
+
+@pytest.mark.xfail(strict=True, reason="measured 2026-12-18: 2.96 N 15 ms after the hand lets go (the slider "
+                   "leaves the stop at 0.3 m/s, where the observer's friction error keeps the held -3 N) and "
+                   "2.37 N in the flight after a bounce (target 1.5 N, not met)")
+def test_passive_squeeze_whole_run_within_the_force_bound(runs):
+    """The same run: |F_e error| within the issue's F_e bound over the whole
+    run outside the onset-latency budget after each step of the hand's
+    force (a step no causal estimator follows within a sample)."""
+    sc, r, _ = runs("passive_y6")
+    e = np.abs(r["est.F_e"] - M.mean_finger_force(r))
+    outside = ~after_losses(r, hand_steps(sc), T["onset_latency"])
+    assert e[outside].max() <= T["F_max"], float(e[outside].max())
+
+
 # contact_loss on the legacy profile: on the realistic one its whole-run p99
 # is 0.618 N (target 0.6 N; measured 2026-12-15). The other three pass there.
 @pytest.mark.parametrize("name,profile", [("contact_loss", "runs_legacy"), ("grasp_cycles", "runs"),
