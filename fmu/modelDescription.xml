@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="Mechanoreception" guid="{5d5393a5-565a-5d6f-aa49-82483f713cac}" description="Pressure-only proprioception and contact sensing for an antagonistic-bellows soft gripper" author="mechanoreception project" version="0.1.0" generationTool="mechanoreception-fmu 0.1.0 (Rust fmi2 layer)" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="Mechanoreception" guid="{d4c17c80-82e8-54fd-8fff-83fbbe93ee48}" description="Pressure-only proprioception and contact sensing for an antagonistic-bellows soft gripper" author="mechanoreception project" version="0.1.0" generationTool="mechanoreception-fmu 0.1.0 (Rust fmi2 layer)" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="Mechanoreception" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="Pa">
@@ -63,6 +63,9 @@
       <BaseUnit m="1"/>
       <DisplayUnit name="mm2/mm" factor="1000"/>
     </Unit>
+    <Unit name="N.s/m">
+      <BaseUnit kg="1" s="-1"/>
+    </Unit>
   </UnitDefinitions>
   <LogCategories>
     <Category name="logEvents" description="Events such as contact detected or contact lost"/>
@@ -124,7 +127,7 @@
     <ScalarVariable name="F_e_sigma" valueReference="21" description="1-sigma uncertainty of F_e: observer.sigma_model, the sensor noise through the observer at its present gain, and the lag of a transient not yet caught up" causality="output" variability="continuous">
       <Real unit="N"/>
     </ScalarVariable>
-    <ScalarVariable name="at_stop" valueReference="22" description="The slider is at (or bouncing on) an end stop: y within stop.band of stop.y_min or stop.y_max, or was less than stop.hold ago. The stop&apos;s force is not reported: F_e is 0 during the impact and bounces; resting on the stop, F_e is the bound a one-way stop leaves (at most 0 at the upper stop, at least 0 at the lower); no contact is declared" causality="output" variability="discrete">
+    <ScalarVariable name="at_stop" valueReference="22" description="The slider is at (or bouncing on) an end stop: y within stop.band of stop.y_min or stop.y_max, or was less than stop.hold ago. The stop&apos;s force is not reported: F_e is the external force alone, held from before the arrival through impacts and a loaded stop, followed where the one-way stop leaves it observable (at most 0 at the upper stop, at least 0 at the lower); F_e_sigma grows by stop.drift per second while it is held; no contact is declared" causality="output" variability="discrete">
       <Boolean/>
     </ScalarVariable>
     <ScalarVariable name="p_atm" valueReference="100" description="Atmospheric pressure, added to gauge inputs (ERRATA 5)" causality="parameter" variability="tunable">
@@ -336,6 +339,12 @@
     </ScalarVariable>
     <ScalarVariable name="stop.hold" valueReference="1003" description="How long the stop state outlasts the band (the ringing after an impact)" causality="parameter" variability="tunable">
       <Real unit="s" displayUnit="ms" min="0" start="0.05"/>
+    </ScalarVariable>
+    <ScalarVariable name="stop.drift" valueReference="1004" description="How fast the external force may change unobserved at an end stop: the sigma of the estimate held there grows by this much per second" causality="parameter" variability="tunable">
+      <Real unit="N/s" min="0" start="2"/>
+    </ScalarVariable>
+    <ScalarVariable name="stop.sigma_speed" valueReference="1005" description="At an end stop, the observer&apos;s error per m/s of slider speed (friction it does not model): its estimate is weighted by it there" causality="parameter" variability="tunable">
+      <Real unit="N.s/m" min="0" start="6"/>
     </ScalarVariable>
     <ScalarVariable name="faults.stuck_readings" valueReference="900" description="A reading equal to this many readings before it is a stuck sensor or a dropout (0 = off; needs a sensor whose noise exceeds its resolution)" causality="parameter" variability="tunable">
       <Real min="0" start="0"/>

@@ -108,9 +108,10 @@ pub struct mech_output {
     pub leak_suspected: bool,
     /// The sample was rejected (last output repeated) or y was beyond the linkage's reach.
     pub sensor_fault: bool,
-    /// The slider is at (or bouncing on) an end stop: F_e is 0 during the
-    /// impact and bounces, and at most 0 (upper stop) or at least 0 (lower)
-    /// while resting on it; no contact is declared.
+    /// The slider is at (or bouncing on) an end stop: F_e is the external
+    /// force alone, estimated from the force before arrival and the one-sided
+    /// bound the stop leaves (at most 0 at the upper stop, at least 0 at the
+    /// lower), F_e_sigma grows with the time spent there; no contact is declared.
     pub at_stop: bool,
 }
 

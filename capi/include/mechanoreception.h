@@ -385,6 +385,14 @@ typedef struct mech_stop_params {
    * How long the stop state outlasts the band (the ringing after an impact), s.
    */
   double hold;
+  /**
+   * How fast the external force may change unobserved at an end stop: the sigma of the estimate held there grows by this much per second, N/s.
+   */
+  double drift;
+  /**
+   * At an end stop, the observer's error per m/s of slider speed (friction it does not model): its estimate is weighted by it there, N.s/m.
+   */
+  double sigma_speed;
 } mech_stop_params;
 
 /**
@@ -553,9 +561,10 @@ typedef struct mech_output {
    */
   bool sensor_fault;
   /**
-   * The slider is at (or bouncing on) an end stop: F_e is 0 during the
-   * impact and bounces, and at most 0 (upper stop) or at least 0 (lower)
-   * while resting on it; no contact is declared.
+   * The slider is at (or bouncing on) an end stop: F_e is the external
+   * force alone, estimated from the force before arrival and the one-sided
+   * bound the stop leaves (at most 0 at the upper stop, at least 0 at the
+   * lower), F_e_sigma grows with the time spent there; no contact is declared.
    */
   bool at_stop;
 } mech_output;

@@ -446,6 +446,25 @@ macro_rules! for_each_param {
                 hold: Real = 0.05;
                     1003, Tunable, "s", "ms", [non_negative], "",
                     "How long the stop state outlasts the band (the ringing after an impact)";
+                /// The σ of the held estimate grows by this much per second (S3 in
+                /// [`crate::stop`]). Default 2 N/s: a held estimate is ±0.5 N (1 σ) after
+                /// 0.25 s, and ±2σ spans the 3 N of the hand squeezing the fingers in
+                /// Fig. 17 after 0.75 s; the gate (S4) gives up an estimate contradicted
+                /// by 1 N within 0.17 s, one contradicted by a stop's load of 5 N within
+                /// 0.8 s.
+                drift: Real = 2.0;
+                    1004, Tunable, "N/s", "", [non_negative], "",
+                    "How fast the external force may change unobserved at an end stop: the sigma of the estimate held there grows by this much per second";
+                /// (S4, R in [`crate::stop`]): the friction of the slider and the
+                /// bellows' damping, which the model leaves out, make the estimate trail
+                /// the force in fast motion, and at the stop the slider arrives fast and
+                /// bounces. Default 6 N s/m: the estimate read −4.1 N against the hand's
+                /// −3 N at 0.17 m/s, and −0.7 N against 0 at 0.12 m/s before the stop
+                /// after a contact loss (the realistic and the legacy plant, Fig. 17 and
+                /// 18).
+                sigma_speed: Real = 6.0;
+                    1005, Tunable, "N.s/m", "", [non_negative], "",
+                    "At an end stop, the observer's error per m/s of slider speed (friction it does not model): its estimate is weighted by it there";
             }
             /// Sensor supervision over time: 0 switches a check off, and every check is off by default.
             ///

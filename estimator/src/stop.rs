@@ -1,5 +1,5 @@
 //! The slider's end stops: knowing when the force on the linkage is the stop's,
-//! not an object's.
+//! not an object's, and what the object's force is there.
 //!
 //! The momentum observer (Eq. 27–34) sees every external generalised force on
 //! the linkage as τ_ext and reports it as the contact force F_e. At the ends
@@ -9,28 +9,86 @@
 //! a hard, fast grasp. After a contact loss the fingers close onto the upper
 //! stop, so without this module every loss is followed by false contacts.
 //!
-//! The rule: the slider is *at the stop* while ŷ is within `stop.band` of
-//! `stop.y_min` or `stop.y_max`, and for `stop.hold` seconds after it last
-//! was (the bounces leave the band briefly). While at the stop
+//! # When the slider is at a stop
 //!
-//! - during the impact and the bounces (until ŷ has stayed in the band for
-//!   `stop.hold`) F_e is reported as 0 and the observer residual is held at
-//!   0: an object that the fingers could grip would have stopped the slider
-//!   before it reached the stop, and the impact's force is the stop's;
-//! - once the slider rests on the stop the observer runs again from 0, and
-//!   what it sees is the stop's force plus any external one. A stop pushes,
-//!   never pulls: the upper stop only adds a force that opens the fingers
-//!   (F_e > 0), the lower one only one that closes them. So the external
-//!   force is at most the estimate at the upper stop and at least it at the
-//!   lower one, and that bound, where it is beyond 0, is reported: a hand
-//!   squeezing the fingers closed against the upper stop shows as F_e < 0
-//!   (Fig. 17), a stop pressed by the actuator as 0;
-//! - the residual restarts from 0 when the slider leaves the stop, so nothing
-//!   of the stop's force is carried out of it;
-//! - contact cannot be declared, and reaching the stop during a contact ends
-//!   it: with the exhaust closed as a contact loss (the fingers closed through
-//!   the place where the object was), with it open as a release
-//!   ([`crate::detection`]).
+//! The slider is *at the stop* while ŷ is within `stop.band` of `stop.y_min`
+//! or `stop.y_max`, and for `stop.hold` seconds after it last was (the
+//! bounces leave the band briefly). Contact cannot be declared there, and
+//! reaching the stop during a contact ends it: with the exhaust closed as a
+//! contact loss (the fingers closed through the place where the object was),
+//! with it open as a release ([`crate::detection`]).
+//!
+//! # The object's force at the stop
+//!
+//! At the stop the momentum balance (Eq. 29) holds one more unknown, the
+//! stop's reaction. In F_e units (Eq. 34, per finger, > 0 opening) the
+//! observer's estimate is f_obs = F_ext + F_stop, and a stop pushes, never
+//! pulls: the upper stop only opens the fingers (F_stop ≥ 0), the lower one
+//! only closes them (F_stop ≤ 0). The closed fingers at the upper stop hold
+//! no object, so the only external force there is one closing them (a hand,
+//! Fig. 17), and at the lower stop one opening them. Hence, at the upper stop,
+//!
+//! ```text
+//! F_ext ≤ b = min(0, f_obs)                                   (S1)
+//! ```
+//!
+//! and F_ext ≥ max(0, f_obs) at the lower one. The bound is exact while the
+//! stop carries no load (f_obs is then the observer's plain estimate of
+//! F_ext) and says nothing once it carries one. So F_ext is estimated as a
+//! belief started at arrival whose uncertainty grows with time, and observed
+//! through f_obs only where f_obs can be the external force alone (a
+//! one-sided gate: a measurement on the stop's side beyond the noise is
+//! censored, since the stop's load could have made it):
+//!
+//! ```text
+//! arrival:  P = σ_F⁻² + (c_v ẏ)²,  F̂ = min(0, F_e⁻) if |F_e⁻| > 2 √P, else 0   (S2)
+//! predict:  √P ← √P + r T,  r = stop.drift                                    (S3)
+//! e = f_obs − F̂,  R = σ_obs² + σ_model² + (c_v ẏ)²,  c_v = stop.sigma_speed
+//! censored if ŷ is in the band and e > 3 √(P + R); otherwise, if |e| > 2 √(P + R):   (S4)
+//!           K = P / (P + R),  F̂ ← F̂ + K e,  P ← max((1 − K) P, σ_model²)
+//! report:   F_e = min(0, F̂),  σ_F = √P                                        (S5)
+//! ```
+//!
+//! (mirrored at the lower stop: max instead of min, −e in the censoring
+//! test). F_e⁻ and σ_F⁻ are the estimate and its σ of the sample before
+//! arrival: what pushed the slider there (about 0 after a contact loss or
+//! when the actuator drove it, the hand's force when a hand squeezed it).
+//! σ_obs is the observer's own residual σ ([`crate::observer`]), with the
+//! lag of a transient it has not caught up yet.
+//!
+//! - An impact or a loaded stop makes f_obs jump far above F̂ in the band:
+//!   it is censored, F̂ is held and only its variance grows (S3), the
+//!   external force being able to change unobserved only while the bound is
+//!   not tight.
+//! - Where f_obs falls clearly below F̂ the bound is tight (a hand squeezing
+//!   harder), and out of the band the slider is clear of the stop by more
+//!   than ŷ's error, so f_obs is the external force alone both ways (a hand
+//!   letting go, the flights between bounces): F̂ is updated.
+//! - Only evidence beyond 2 √(P + R) changes F̂. The observer trails the
+//!   force in fast motion (the slider's friction and the bellows' damping,
+//!   which the model leaves out: −4.1 N against the hand's −3 N at
+//!   0.17 m/s on the plant, −0.7 N against 0 at 0.12 m/s after a contact
+//!   loss), and the slider arrives fast and bounces. That error is a bias,
+//!   not noise: a filter that averaged it in read −0.5 N through the
+//!   bounces after every contact loss (whole-run p99 0.75 N against the
+//!   0.6 N of the issue on the legacy plant). `stop.sigma_speed` puts it into
+//!   R and P, so an estimate taken at speed is weighed as what it is.
+//! - A held F̂ that f_obs keeps contradicting is given up once P has grown
+//!   so much that the gate admits f_obs: F̂ is a belief that ages honestly.
+//!   The price of the evidence threshold is paid at a release: the hand
+//!   lets go, the slider leaves the stop at 0.3 m/s and the held −3 N stays
+//!   until the motion slows (2.96 N of error 15 ms after the release on the
+//!   plant, with σ_F = 1.3 N by then).
+//!
+//! The observer itself runs on through the stop, but a censored sample is
+//! kept out of its memory (S6): its residual is set to the reported F_e
+//! (times 2 ∂x/∂θ, Eq. 34), its mean innovation to 0 and its noise level V
+//! back to what it was before the sample. Otherwise the impact's impulse
+//! would linger in the residual (its time constant 1/K_O) and be read as
+//! object force in the flight after a bounce, and a stop carrying a load
+//! for seconds would inflate V as a transient that never ends. When the
+//! slider leaves, the first innovations are the change the stop hid (a hand
+//! that let go), and the gain rises at once to follow it.
 //!
 //! The band must exceed the worst error of ŷ near the stop (the Fig. 12
 //! displacement error is 0.23 mm at most on the simulated gripper) and stay
@@ -41,54 +99,130 @@ use serde::{Deserialize, Serialize};
 /// [`crate::params`].
 pub use crate::params::StopParams;
 
-/// Whether the slider is at a stop, with the hold-off after it left the band.
+/// Gate n of (S4), in standard deviations of the innovation: an f_obs more
+/// than 3 σ on the stop's side of F̂ is taken for the stop's load (noise
+/// passes the gate 99.9 % of the time).
+pub const GATE_SIGMAS: f64 = 3.0;
+
+/// Evidence threshold of (S4), in standard deviations of the innovation: an
+/// f_obs within 2 σ of F̂ leaves F̂ as it is.
+pub const EVIDENCE_SIGMAS: f64 = 2.0;
+
+/// Whether the slider is at a stop, with the hold-off after it left the band,
+/// and the estimate of the external force there (module doc, S1–S5).
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize, Default)]
 pub struct StopMonitor<T> {
     /// At (or bouncing on) a stop.
     pub at_stop: bool,
     /// Time since ŷ was last within the band, s (while `at_stop`).
     pub since: T,
-    /// How long ŷ has stayed within the band without a break, s.
-    pub resting: T,
+    /// ŷ is within the band now.
+    pub in_band: bool,
     /// The stop last reached is the upper one (`stop.y_max`).
     pub upper: bool,
+    /// F̂: the external force's estimate at the stop, N per finger (S2–S4).
+    pub force: T,
+    /// P: its variance, N².
+    pub var: T,
+}
+
+/// What is reported at the stop for one sample (S5).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct StopForce<T> {
+    /// The object's (external) force, N per finger.
+    pub force: T,
+    /// Its 1-σ uncertainty, N.
+    pub sigma: T,
+    /// The observer's estimate was censored as the stop's load (S4): it is
+    /// to be kept out of the observer's memory (S6).
+    pub censored: bool,
 }
 
 impl<T: Real> StopMonitor<T> {
-    /// The slider rests on the stop: in the band for `stop.hold` without a break.
-    pub fn resting(&self, p: &StopParams<T>, dt: T) -> bool {
-        self.at_stop && self.since == T::zero() && self.resting >= p.hold - dt * c::<T>(0.5)
+    /// Starts the estimate on arrival (S2) from the estimate `f` (N) and its
+    /// 1-σ uncertainty `sigma` (N) of the sample before: what pushed the
+    /// slider onto the stop, without the part a stop of this side rules out.
+    pub fn arrive(&mut self, f: T, sigma: T) {
+        // An estimate within 2 σ of 0 does not show that anything pushed:
+        // the actuator drove the slider here (or the fingers closed after a
+        // contact loss), and the observer's error in the fast approach is
+        // what made it differ from 0.
+        let shown = f.abs() > c::<T>(2.0) * sigma;
+        self.force = if shown { self.one_sided(f) } else { T::zero() };
+        self.var = sigma * sigma;
     }
 
-    /// What of the estimated external force `f` (N per finger, > 0 opening)
-    /// is reported while at the stop (module doc): 0 during impact and
-    /// bounces, the one-sided bound beyond 0 once resting, `f` off the stop.
-    pub fn object_force(&self, f: T, resting: bool) -> T {
-        if !self.at_stop {
-            f
-        } else if !resting {
-            T::zero()
-        } else if self.upper {
+    /// `f` limited to the side an external force can have at this stop:
+    /// ≤ 0 at the upper one, ≥ 0 at the lower one (S1).
+    fn one_sided(&self, f: T) -> T {
+        if self.upper {
             f.min(T::zero())
         } else {
             f.max(T::zero())
         }
     }
 
+    /// One sample at the stop (S3–S5): `f_obs` is the observer's estimate
+    /// (N), `var_obs` its variance with the model part (N², > 0: the model
+    /// part and the observer's noise floor), `sigma_model` the model part
+    /// alone (N), `dt` the period (s).
+    pub fn track(&mut self, f_obs: T, var_obs: T, sigma_model: T, dt: T, p: &StopParams<T>) -> StopForce<T> {
+        let sd = self.var.sqrt() + p.drift * dt;
+        self.var = sd * sd;
+        let e = f_obs - self.force;
+        let towards_stop = if self.upper { e } else { -e };
+        let total = self.var + var_obs;
+        // In the band a load of the stop's could have made an f_obs on its
+        // side: it is censored. Otherwise f_obs is the external force with
+        // the observer's error, and the belief is changed by evidence beyond
+        // that error, not by the error itself: in the fast approach and the
+        // bounces the error is a bias (the friction the model leaves out),
+        // not noise, and averaging would keep it.
+        let censored = self.in_band && towards_stop > c::<T>(GATE_SIGMAS) * total.sqrt();
+        if !censored && total > T::zero() && e.abs() > c::<T>(EVIDENCE_SIGMAS) * total.sqrt() {
+            let k = self.var / total;
+            self.force += k * e;
+            self.var -= k * self.var;
+            let floor = sigma_model * sigma_model;
+            if self.var < floor {
+                self.var = floor;
+            }
+        }
+        StopForce {
+            force: self.one_sided(self.force),
+            sigma: self.var.sqrt(),
+            censored,
+        }
+    }
+
+    /// One sample at the stop without a usable estimate (S3, S5): θ was
+    /// clamped at the linkage's reach, or ŷ is beyond the stop by more than
+    /// the band, which no real slider is (the model is off there, as on an
+    /// uncalibrated gripper): F̂ is held and its variance grows.
+    pub fn hold(&mut self, dt: T, p: &StopParams<T>) -> StopForce<T> {
+        let sd = self.var.sqrt() + p.drift * dt;
+        self.var = sd * sd;
+        StopForce {
+            force: self.one_sided(self.force),
+            sigma: sd,
+            censored: true,
+        }
+    }
+
+    /// ŷ (m) is beyond a stroke limit by more than the band.
+    pub fn beyond(y: T, p: &StopParams<T>) -> bool {
+        y > p.y_max + p.band || y < p.y_min - p.band
+    }
+
     /// Feeds the sample's ŷ (m) after `dt` (s); returns whether the slider is at a stop.
     pub fn update(&mut self, y: T, dt: T, p: &StopParams<T>) -> bool {
         let in_band = y >= p.y_max - p.band || y <= p.y_min + p.band;
+        self.in_band = in_band;
         if in_band {
             self.upper = y >= p.y_max - p.band;
-            self.resting = if self.at_stop && self.since == T::zero() {
-                self.resting + dt
-            } else {
-                T::zero()
-            };
             self.at_stop = true;
             self.since = T::zero();
         } else if self.at_stop {
-            self.resting = T::zero();
             self.since += dt;
             // Half a sample of slack absorbs the rounding of the running sum.
             if self.since >= p.hold - dt * c::<T>(0.5) {
@@ -103,40 +237,159 @@ impl<T: Real> StopMonitor<T> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::testing::Noise;
 
-    #[test]
-    fn resting_on_a_stop_reports_only_the_one_sided_bound() {
+    const DT: f64 = 1e-3;
+
+    /// A monitor that has just arrived at the upper stop (ŷ in the band)
+    /// with the estimate `f` ± `sigma` of the sample before.
+    fn arrived_upper(f: f64, sigma: f64) -> (StopMonitor<f64>, StopParams<f64>) {
         let p = StopParams::default();
-        let dt = 1e-3;
         let mut m = StopMonitor::<f64>::default();
-        // Impact on the upper stop: 0 whatever the estimate, until resting 50 ms.
-        for k in 0..49 {
-            m.update(9.8e-3, dt, &p);
-            assert!(!m.resting(&p, dt), "sample {k}");
-            assert_eq!(m.object_force(-2.0, m.resting(&p, dt)), 0.0);
+        assert!(m.update(9.8e-3, DT, &p));
+        m.arrive(f, sigma);
+        (m, p)
+    }
+
+    /// S2–S3: a hand's −3 N known at arrival is held through an impact whose
+    /// force (f_obs far above it) the gate rejects, and its σ grows by
+    /// `stop.drift` per second, from the σ it arrived with.
+    #[test]
+    fn force_known_at_arrival_is_held_and_its_sigma_grows() {
+        let (mut m, p) = arrived_upper(-3.0, 0.1);
+        let (r, sm) = (0.05f64, 0.05f64);
+        let mut last_sigma = 0.0;
+        for k in 1..=500 {
+            // The impact, then a stop that stays loaded with 11 N: beyond
+            // the gate 3 √(P + R) all along (P reaches (0.1 + 2 · 0.5)² N²).
+            let f_obs = if k < 30 { 40.0 } else { -3.0 + 11.0 };
+            let out = m.track(f_obs, r * r + sm * sm, sm, DT, &p);
+            assert_eq!(out.force, -3.0, "sample {k}");
+            assert!(out.sigma > last_sigma, "sample {k}: {} after {last_sigma}", out.sigma);
+            last_sigma = out.sigma;
         }
-        m.update(9.8e-3, dt, &p);
-        m.update(9.8e-3, dt, &p);
-        assert!(m.resting(&p, dt));
-        // The stop can only push the fingers open: a positive estimate is the
-        // stop's, a negative one is an external force closing them.
-        assert_eq!(m.object_force(5.0, true), 0.0);
-        assert_eq!(m.object_force(-2.5, true), -2.5);
-        // A bounce out of the band restarts the count.
-        m.update(9.0e-3, dt, &p);
-        assert!(m.at_stop && !m.resting(&p, dt));
-        m.update(9.8e-3, dt, &p);
-        assert!(!m.resting(&p, dt));
-        // The lower stop only pushes them closed.
+        // σ of the hold: the 0.1 N it arrived with, plus 2 N/s · 0.5 s.
+        let expected = 0.1 + p.drift * 0.5;
+        assert!((last_sigma - expected).abs() < 1e-9, "{last_sigma} vs {expected}");
+    }
+
+    /// S2: what the upper stop rules out is not carried in: a positive force
+    /// before arrival (the lag of a lost object's force) starts the hold at 0,
+    /// a negative one at the lower stop likewise.
+    #[test]
+    fn arrival_keeps_only_the_side_the_stop_allows() {
+        let (m, _) = arrived_upper(1.2, 0.1);
+        assert_eq!(m.force, 0.0);
+        let p = StopParams::default();
         let mut lo = StopMonitor::<f64>::default();
-        for _ in 0..60 {
-            lo.update(-14.8e-3, dt, &p);
+        lo.update(-14.8e-3, DT, &p);
+        lo.arrive(-0.7, 0.1);
+        assert_eq!(lo.force, 0.0);
+        lo.arrive(0.4, 0.1);
+        assert_eq!(lo.force, 0.4);
+    }
+
+    /// S1, S4, S5: whatever the observer says, the reported force never
+    /// leaves the side the stop allows (≤ 0 at the upper stop, ≥ 0 at the
+    /// lower), and a censored sample (in the band, beyond the gate on the
+    /// stop's side) never moves it.
+    #[test]
+    fn the_one_sided_bound_is_never_violated_nor_moved_by_a_load() {
+        let p = StopParams::default();
+        let mut noise = Noise(3);
+        for upper in [true, false] {
+            let mut m = StopMonitor::<f64>::default();
+            let (y_in, y_out) = if upper { (9.8e-3, 9.0e-3) } else { (-14.8e-3, -14.0e-3) };
+            m.update(y_in, DT, &p);
+            m.arrive(2.0 * noise.gauss(), 0.2);
+            let mut censored = 0;
+            for k in 0..5000 {
+                m.update(if k % 7 < 5 { y_in } else { y_out }, DT, &p);
+                let load = if k % 200 < 20 { 30.0 } else { 0.0 };
+                let f_obs = 3.0 * noise.gauss() + if upper { load } else { -load };
+                let before = m.force;
+                let out = m.track(f_obs, 0.01, 0.05, DT, &p);
+                if upper {
+                    assert!(out.force <= 0.0, "upper, sample {k}: {}", out.force);
+                } else {
+                    assert!(out.force >= 0.0, "lower, sample {k}: {}", out.force);
+                }
+                if out.censored {
+                    censored += 1;
+                    assert!(m.in_band && m.force == before, "sample {k}");
+                }
+                assert!(out.sigma.is_finite() && out.sigma > 0.0);
+            }
+            assert!(censored > 0, "the loads were never censored");
         }
-        assert!(lo.resting(&p, dt));
-        assert_eq!(lo.object_force(-3.0, true), 0.0);
-        assert_eq!(lo.object_force(1.5, true), 1.5);
-        // Off the stop the estimate passes unchanged.
-        assert_eq!(StopMonitor::<f64>::default().object_force(1.5, false), 1.5);
+    }
+
+    /// S4: a significant drop below the hold is followed (a hand squeezing
+    /// harder against the stop), a rise towards the stop's side in the band
+    /// is censored (a load could have made it), and out of the band the same
+    /// rise is followed (the hand let go and the slider left the stop).
+    #[test]
+    fn a_tight_bound_is_followed_and_out_of_the_band_both_ways() {
+        let (mut m, p) = arrived_upper(-1.0, 0.1);
+        let var_obs = 0.05f64 * 0.05 + 0.05 * 0.05;
+        // What S4 leaves unresolved: 2 √(P + R), with P at least σ_model².
+        let evidence = EVIDENCE_SIGMAS * (0.05f64 * 0.05 + var_obs).sqrt();
+        let mut out = m.track(-1.0, var_obs, 0.05, DT, &p);
+        for _ in 0..20 {
+            out = m.track(-2.5, var_obs, 0.05, DT, &p);
+        }
+        assert!((out.force + 2.5).abs() <= evidence, "{}", out.force);
+        let held = out.force;
+        for _ in 0..5 {
+            out = m.track(0.0, var_obs, 0.05, DT, &p);
+            assert!(out.censored);
+        }
+        assert_eq!(out.force, held);
+        m.update(9.0e-3, DT, &p);
+        for _ in 0..10 {
+            out = m.track(0.0, var_obs, 0.05, DT, &p);
+        }
+        assert!(out.force.abs() <= evidence, "{}", out.force);
+    }
+
+    /// S3–S4: a held estimate that f_obs contradicts by `e` on the stop's
+    /// side is given up once the gate n √(P + R) reaches e, P growing as
+    /// (σ0 + r t)²: the time is computed from the parameters, not taken from
+    /// the output.
+    #[test]
+    fn a_contradicted_hold_is_given_up_when_the_gate_admits_it() {
+        let (sigma0, e, r_obs) = (0.05f64, 1.1, 0.05f64);
+        let (mut m, p) = arrived_upper(-4.1, sigma0);
+        let var_obs = r_obs * r_obs;
+        // n √((σ0 + r t)² + R) = e  ⇒  t = (√((e/n)² − R) − σ0) / r
+        let n = GATE_SIGMAS;
+        let t_gate = (((e / n) * (e / n) - var_obs).sqrt() - sigma0) / p.drift;
+        let mut given_up = None;
+        for k in 1..=2000 {
+            let out = m.track(-3.0, var_obs, 0.0, DT, &p);
+            if given_up.is_none() && out.force > -3.5 {
+                given_up = Some(k as f64 * DT);
+            }
+        }
+        let t = given_up.expect("never given up");
+        assert!((t - t_gate).abs() <= 2.0 * DT, "given up after {t} s, gate opens at {t_gate} s");
+        let evidence = EVIDENCE_SIGMAS * (m.var + var_obs).sqrt();
+        assert!((m.force + 3.0).abs() <= evidence, "{} (evidence {evidence})", m.force);
+    }
+
+    /// Beyond the stop by more than the band (an uncalibrated gripper's ŷ)
+    /// there is no evidence: `hold` keeps F̂ and grows σ by the drift.
+    #[test]
+    fn beyond_the_stop_the_estimate_is_held() {
+        let (mut m, p) = arrived_upper(-2.0, 0.1);
+        assert!(!StopMonitor::beyond(p.y_max + 0.4e-3, &p));
+        assert!(StopMonitor::beyond(p.y_max + 0.6e-3, &p) && StopMonitor::beyond(p.y_min - 0.6e-3, &p));
+        let mut out = m.hold(DT, &p);
+        for _ in 1..100 {
+            out = m.hold(DT, &p);
+        }
+        assert_eq!(out.force, -2.0);
+        assert!((out.sigma - (0.1 + p.drift * 0.1)).abs() < 1e-9, "{}", out.sigma);
     }
 
     #[test]
