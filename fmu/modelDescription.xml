@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="Mechanoreception" guid="{0779adfa-e593-5716-9ad7-dd65f5331886}" description="Pressure-only proprioception and contact sensing for an antagonistic-bellows soft gripper" author="mechanoreception project" version="0.1.0" generationTool="mechanoreception-fmu 0.1.0 (Rust fmi2 layer)" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="Mechanoreception" guid="{b755c571-f4b8-5a46-af95-f0c14e7c1db6}" description="Pressure-only proprioception and contact sensing for an antagonistic-bellows soft gripper" author="mechanoreception project" version="0.1.0" generationTool="mechanoreception-fmu 0.1.0 (Rust fmi2 layer)" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="Mechanoreception" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="Pa">
@@ -62,6 +62,10 @@
     <Unit name="m2/m">
       <BaseUnit m="1"/>
       <DisplayUnit name="mm2/mm" factor="1000"/>
+    </Unit>
+    <Unit name="m3/(s Pa)">
+      <BaseUnit kg="-1" m="4" s="1"/>
+      <DisplayUnit name="dm3/(s bar)" factor="100000000"/>
     </Unit>
   </UnitDefinitions>
   <LogCategories>
@@ -198,6 +202,9 @@
     </ScalarVariable>
     <ScalarVariable name="actuator.dA_eff_dy" valueReference="401" description="Change of the piston area with extension: A_eff(y) = A_eff + dA_eff_dy y (0: the paper&apos;s constant area)" causality="parameter" variability="fixed">
       <Real unit="m2/m" displayUnit="mm2/mm" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="actuator.C_tube" valueReference="402" description="Sonic conductance of the tube between the P1 sensor and the active chamber; F_a uses the chamber pressure P1 - dP of that flow (0: sensor on the chamber, no drop)" causality="parameter" variability="tunable">
+      <Real unit="m3/(s Pa)" displayUnit="dm3/(s bar)" min="0" start="0"/>
     </ScalarVariable>
     <ScalarVariable name="linkage.L" valueReference="500" description="|AB|, slider-to-crank link" causality="parameter" variability="fixed">
       <Real unit="m" displayUnit="mm" min="0" start="0.03"/>

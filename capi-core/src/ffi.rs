@@ -123,6 +123,10 @@ pub struct mech_actuator_params {
     /// Change of the effective area with extension, m^2/m:
     /// A_eff(y) = A_eff + dA_eff_dy y (0: the paper's constant area).
     pub dA_eff_dy: f64,
+    /// Sonic conductance of the tube between the P1 sensor and the active
+    /// chamber, m^3/(s Pa); F_a uses the chamber pressure P1 - dP of the
+    /// flow (0: sensor on the chamber, no correction).
+    pub C_tube: f64,
 }
 
 /// One side of the 6-bar linkage, paper Table 2 (`linkage.*`), SI.

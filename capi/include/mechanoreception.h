@@ -171,6 +171,12 @@ typedef struct mech_actuator_params {
    * A_eff(y) = A_eff + dA_eff_dy y (0: the paper's constant area).
    */
   double dA_eff_dy;
+  /**
+   * Sonic conductance of the tube between the P1 sensor and the active
+   * chamber, m^3/(s Pa); F_a uses the chamber pressure P1 - dP of the
+   * flow (0: sensor on the chamber, no correction).
+   */
+  double C_tube;
 } mech_actuator_params;
 
 /**

@@ -54,6 +54,7 @@ pub mod schema;
 pub mod state;
 pub mod step;
 pub mod stop;
+pub mod tube;
 pub mod validation;
 #[cfg(any(test, feature = "testing"))]
 #[doc(hidden)]

@@ -80,6 +80,17 @@ pub struct Actuator<T> {
     /// millimetre). The paper treats it as constant; 0, the default, is that.
     /// `mechano calibrate --area` fits the slope where the data shows one.
     pub dA_eff_dy: T,
+    /// Sonic conductance of the tube and fittings between the P1 sensor and
+    /// the active chamber, m³/(s Pa) (ISO 6358; 1e-8 is 1 dm³/(s bar)).
+    ///
+    /// Why: with the sensor on the valve manifold, the flow of an inflation
+    /// puts the manifold kilopascals above the chamber, and F_a (Eq. 25)
+    /// from the manifold's reading is then read by the observer as a contact
+    /// ([`crate::tube`]). With C set, F_a uses the chamber pressure
+    /// P1 − ΔP of the flow the chamber shows (T1–T2 there). 0, the default,
+    /// is the paper's sensor on the chamber: no correction. The catalogue
+    /// values of a tube and its push-in fittings are the number to enter.
+    pub C_tube: T,
 }
 
 /// Observer constants (`observer.*`).

@@ -125,6 +125,9 @@ macro_rules! for_each_param {
                 dA_eff_dy: Real = 0.0;
                     401, Fixed, "m2/m", "mm2/mm", [finite], "Eq. 25",
                     "Change of the piston area with extension: A_eff(y) = A_eff + dA_eff_dy y (0: the paper's constant area)";
+                C_tube: Real = 0.0;
+                    402, Tunable, "m3/(s Pa)", "dm3/(s bar)", [non_negative], "Eq. 25",
+                    "Sonic conductance of the tube between the P1 sensor and the active chamber; F_a uses the chamber pressure P1 - dP of that flow (0: sensor on the chamber, no drop)";
             }
             linkage: Linkage = mech_linkage_params {
                 L: Real = 0.030;

@@ -7,6 +7,7 @@ use crate::gas::ThermalState;
 use crate::observer::{InnovationMonitor, MomentumObserver};
 use crate::passive::PassiveMonitor;
 use crate::stop::StopMonitor;
+use crate::tube::TubeState;
 use crate::{c, Real};
 use serde::{Deserialize, Serialize};
 
@@ -101,6 +102,8 @@ pub struct EstimatorState<T> {
     pub passive: PassiveMonitor<T>,
     /// End-stop state.
     pub stop: StopMonitor<T>,
+    /// Pressure drop of the tube to the active chamber ([`crate::tube`]).
+    pub tube: TubeState<T>,
     /// Sensor supervision (advances on rejected samples too).
     pub monitor: SensorMonitor<T>,
     /// Time of the samples rejected since the last processed one, s (counted

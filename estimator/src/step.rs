@@ -78,6 +78,8 @@ struct PeriodGains<T> {
     observer: AdaptiveGains<T>,
     /// [`crate::detection::fdot_blend`].
     fdot: T,
+    /// 1 − exp(−dt/τ) of the tube's Ṗ1 low-pass ([`crate::tube::TAU_RATE`]).
+    tube: T,
 }
 
 impl<T: Real> PeriodGains<T> {
@@ -95,6 +97,7 @@ impl<T: Real> PeriodGains<T> {
             ),
             observer: AdaptiveGains::new(p.observer.K_O, p.observer.K_max, p.observer.n_sigma, dt),
             fdot: crate::detection::fdot_blend(dt, p.detect.tau_fdot),
+            tube: crate::detection::fdot_blend(dt, c::<T>(crate::tube::TAU_RATE)),
         }
     }
 }
@@ -246,9 +249,10 @@ impl<T: Real> Estimator<T> {
             fresh = PeriodGains::new(prm, dt);
             &fresh
         };
-        let sample = Accepted {
+        let mut sample = Accepted {
             input,
             p1,
+            p1_chamber: p1,
             p2,
             dt,
             regular: self.state.skipped < c::<T>(observer::TAU_MEAN),
@@ -267,6 +271,7 @@ impl<T: Real> Estimator<T> {
         let (y2, dy2_dp2) = passive_chamber(s, prm, &sample);
         let y_meas = measured_displacement(s, prm, &sample, y2, dy2_dp2);
         let tracked = track_velocity(s, &sample, y_meas);
+        sample.p1_chamber = chamber_pressure(s, prm, &sample, &tracked);
         let kin = linkage_pose(&prm.linkage, &reach, &s.last, &tracked);
         let force = contact_force(s, prm, &sample, &kin, tracked.score);
         let x_f = kin.pose.x_f(&prm.linkage);
@@ -333,6 +338,10 @@ struct Accepted<'a, T> {
     input: &'a Input<T>,
     /// Active- and passive-chamber pressures, absolute and compensated, Pa.
     p1: T,
+    /// The active chamber's own pressure, P1 less the tube's drop
+    /// ([`crate::tube`]; P1 itself with `actuator.C_tube` = 0), Pa: what F_a
+    /// (Eq. 25) is taken from.
+    p1_chamber: T,
     p2: T,
     /// Time since the last processed sample, s (rejected samples included
     /// with the supervision on).
@@ -454,6 +463,23 @@ fn track_velocity<T: Real>(s: &mut EstimatorState<T>, a: &Accepted<T>, y_meas: T
     }
 }
 
+/// Stage 4b: the active chamber's pressure behind the tube from the P1
+/// sensor ([`crate::tube`], T1–T2), from the flow that ŷ, ẏ and Ṗ1 show.
+/// With `actuator.C_tube` = 0 (the sensor on the chamber) it is P1.
+#[inline(always)]
+fn chamber_pressure<T: Real>(s: &mut EstimatorState<T>, prm: &Params<T>, a: &Accepted<T>, t: &Tracked<T>) -> T {
+    let c_tube = prm.actuator.C_tube;
+    if c_tube <= T::zero() {
+        return a.p1;
+    }
+    let tube = crate::tube::Tube {
+        conductance: c_tube,
+        area: crate::tube::chamber_area(prm.bellows.d, prm.bellows.D0),
+        s1: prm.calib.S1,
+    };
+    a.p1 - s.tube.drop(a.p1, t.y, t.v, a.dt, a.gains.tube, &tube)
+}
+
 /// Stage 5: θ from the inverse of A7 and θ̇ = ẏ / (∂y/∂θ) (A11). Beyond the
 /// reach the linkage is at a stop: y is clamped, the velocities are 0 and
 /// the sample is flagged. The pose carries θ's trigonometry for the rest.
@@ -507,7 +533,7 @@ fn contact_force<T: Real>(
     // A_eff(y) at the estimated y (Actuator::dA_eff_dy); with the default
     // slope 0 this is A_eff exactly (A_eff + 0 · y rounds to A_eff).
     let a_eff = prm.actuator.A_eff + prm.actuator.dA_eff_dy * y;
-    let f_a = a_eff * (a.p1 - a.p2);
+    let f_a = a_eff * (a.p1_chamber - a.p2);
     let spring = prm.spring();
     let beta = observer::beta_at(l, &spring, f_a, y, pose, k.theta_dot, a.input.gravity_dir);
     let momentum = pose.mass(l) * k.theta_dot;
@@ -628,6 +654,7 @@ mod tests {
         Accepted {
             input: i,
             p1: i.p1,
+            p1_chamber: i.p1,
             p2: i.p2,
             dt: i.dt,
             regular: true,

@@ -104,6 +104,17 @@ const M2_PER_M: Unit = Unit {
     ..u("m2/m", 0, 1, 0)
 };
 
+/// Unit of the tube's sonic conductance `actuator.C_tube` (ISO 6358,
+/// m³/(s Pa); valve and fitting catalogues give dm³/(s bar) = 1e-8 m³/(s Pa)).
+const M3_PER_S_PA: Unit = Unit {
+    display: &[DisplayUnit {
+        name: "dm3/(s bar)",
+        factor: 1e8,
+        offset: 0.0,
+    }],
+    ..u("m3/(s Pa)", -1, 4, 1)
+};
+
 const UNITS: &[Unit] = &[
     units::PA,
     units::M,
@@ -122,6 +133,7 @@ const UNITS: &[Unit] = &[
     N_PER_M5,
     PA_PER_S,
     M2_PER_M,
+    M3_PER_S_PA,
 ];
 
 const DOCUMENTATION: &str = "\

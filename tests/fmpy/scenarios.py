@@ -16,9 +16,18 @@ from cosim import Scenario
 KPA = 1e3
 MM = 1e-3
 
-#: The estimator reads the plant's gauge sensors; everything else is the
-#: FMU's defaults plus the calibration baked into it.
-ESTIMATOR = {"gauge_inputs": True}
+#: The tube between the valve manifold, where the P1 sensor sits, and the
+#: active chamber, as a catalogue gives it (0.5 m of 4 mm bore tube and two
+#: push-in fittings: 1 dm3/(s bar) = 1e-8 m3/(s Pa)); the estimator takes
+#: F_a from the chamber's pressure behind it (actuator.C_tube,
+#: estimator/src/tube.rs). A unit's real tube differs from the catalogue
+#: (the tolerance study draws it within +-20 %), which the estimator does not know.
+TUBE_CATALOGUE = 1e-8
+
+#: The estimator reads the plant's gauge sensors and knows the tube's
+#: catalogue conductance; everything else is the FMU's defaults plus the
+#: calibration baked into it.
+ESTIMATOR = {"gauge_inputs": True, "actuator.C_tube": TUBE_CATALOGUE}
 
 
 class OnOff:
