@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="Mechanoreception" guid="{b755c571-f4b8-5a46-af95-f0c14e7c1db6}" description="Pressure-only proprioception and contact sensing for an antagonistic-bellows soft gripper" author="mechanoreception project" version="0.1.0" generationTool="mechanoreception-fmu 0.1.0 (Rust fmi2 layer)" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="Mechanoreception" guid="{ce367094-d215-5701-90a6-a6c1e17feb32}" description="Pressure-only proprioception and contact sensing for an antagonistic-bellows soft gripper" author="mechanoreception project" version="0.1.0" generationTool="mechanoreception-fmu 0.1.0 (Rust fmi2 layer)" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="Mechanoreception" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="Pa">
@@ -316,6 +316,9 @@
     </ScalarVariable>
     <ScalarVariable name="detect.loss_depth" valueReference="708" description="Contact loss also needs F_e to fall this fraction below its level before the drop (a lost object takes all of the force; valve and ringing dips take less)" causality="parameter" variability="tunable">
       <Real min="0" max="1" start="0.2"/>
+    </ScalarVariable>
+    <ScalarVariable name="detect.loss_travel" valueReference="709" description="Contact loss also needs the fingertip to have closed this far since the fall began (a lost object no longer stops the fingers; a dip of the estimate moves them less)" causality="parameter" variability="tunable">
+      <Real unit="m" displayUnit="mm" min="0" start="0.0005"/>
     </ScalarVariable>
     <ScalarVariable name="passive.leak_threshold" valueReference="800" description="Displacement disagreement |y1 - y2| that counts towards a leak" causality="parameter" variability="tunable">
       <Real unit="m" displayUnit="mm" min="0" start="0.001"/>

@@ -55,7 +55,7 @@ pub const MECH_SPRING_ANALYTIC: i32 = 1;
 pub const MECH_SPRING_ODD_POLYNOMIAL: i32 = 2;
 
 /// Words (8 bytes each) of mech_estimator_storage: room for either estimator with headroom.
-pub const MECH_ESTIMATOR_STORAGE_WORDS: usize = 256;
+pub const MECH_ESTIMATOR_STORAGE_WORDS: usize = 272;
 
 /// Static storage for one estimator (f64 or f32), so that a controller can
 /// write `static mech_estimator_storage est;` and call
@@ -235,6 +235,8 @@ pub struct mech_detect_params {
     pub forgetting: f64,
     /// Depth a fall must reach before it is a contact loss, fraction of F_e before it.
     pub loss_depth: f64,
+    /// Fingertip travel (closing) since the fall began that a contact loss needs, m.
+    pub loss_travel: f64,
 }
 
 /// Passive-mode constants (`passive.*`).

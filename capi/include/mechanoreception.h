@@ -33,7 +33,7 @@
 /**
  * Words (8 bytes each) of mech_estimator_storage: room for either estimator with headroom.
  */
-#define MECH_ESTIMATOR_STORAGE_WORDS 256
+#define MECH_ESTIMATOR_STORAGE_WORDS 272
 
 /**
  * Status returned by every `mech_*` function that can fail (as `int`).
@@ -344,6 +344,10 @@ typedef struct mech_detect_params {
    * Depth a fall must reach before it is a contact loss, fraction of F_e before it.
    */
   double loss_depth;
+  /**
+   * Fingertip travel (closing) since the fall began that a contact loss needs, m.
+   */
+  double loss_travel;
 } mech_detect_params;
 
 /**

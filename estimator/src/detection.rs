@@ -77,6 +77,19 @@ pub struct DetectParams<T> {
     /// 0.2 sits above the measured 17 % dip and below the 22 % a 20 ms
     /// decay reaches in the 5 samples `detection`'s tests allow.
     pub loss_depth: T,
+    /// Fingertip travel, closing, since the fall began that a loss needs, m.
+    /// Default 0.5 mm.
+    ///
+    /// Why: a lost object no longer stops the fingers, so the actuator,
+    /// which held them against it, closes them at once: on the plant the
+    /// tip moves in by 0.5 mm within 6–8 ms of a loss (the slider
+    /// accelerates at about 10 m/s², and x_f moves some 2.8 mm per mm of
+    /// y). A dip of the estimate does not move the fingers that way. The
+    /// one seen on held grasps, two samples deep after an ADC step of P2,
+    /// moved the tip by 0.17–0.19 mm, and a ringing dip on the spring moved
+    /// it outwards. 0.5 mm is 8 times the fingertip's noise (σ_ŷ = 21 µm,
+    /// times 2.8). 0 switches the check off.
+    pub loss_travel: T,
 }
 
 /// What changed at a sample.
@@ -113,6 +126,12 @@ pub struct ContactDetector<T> {
     /// F_e where the present fall began (the last sample with Ḟ_e ≥ 0), N:
     /// the reference of [`DetectParams::loss_depth`].
     pub f_before_drop: T,
+    /// Ḟ_e was already negative at the previous sample: the present fall
+    /// began before this sample.
+    pub falling: bool,
+    /// x_f where the present fall began, m: the reference of
+    /// [`DetectParams::loss_travel`].
+    pub x_before_drop: T,
 }
 
 /// |Ḟ_e| below which the filtered Ḟ_e is set to exactly 0, N/s: the smallest
@@ -142,7 +161,9 @@ fn lasted<T: Real>(timer: T, needed: T, dt: T) -> bool {
 }
 
 impl<T: Real> ContactDetector<T> {
-    /// Feeds the sample's F_e (N) taken `dt` (> 0) after the previous one.
+    /// Feeds the sample's F_e (N) taken `dt` (> 0) after the previous one,
+    /// from the force alone: with no fingertip position the travel check of
+    /// [`DetectParams::loss_travel`] is not made.
     pub fn update(
         &mut self,
         f_e: T,
@@ -150,17 +171,21 @@ impl<T: Real> ContactDetector<T> {
         exhaust_open: bool,
         p: &DetectParams<T>,
     ) -> ContactEvent {
-        self.update_blended(f_e, dt, fdot_blend(dt, p.tau_fdot), exhaust_open, false, p)
+        let blend = fdot_blend(dt, p.tau_fdot);
+        self.update_blended(f_e, T::zero() / T::zero(), dt, blend, exhaust_open, false, p)
     }
 
     /// [`ContactDetector::update`] with the Ḟ_e low-pass weight
     /// [`fdot_blend`]`(dt, p.tau_fdot)` already computed: a fixed sample period
     /// needs the exponential only once. `at_stop`: the slider is at an end
     /// stop ([`crate::stop`]): no onset; a contact ends (a loss with the
-    /// exhaust closed, else a release).
+    /// exhaust closed, else a release). `x_f`: the fingertip, m (NaN: not
+    /// known, no travel check).
+    #[allow(clippy::too_many_arguments)]
     pub fn update_blended(
         &mut self,
         f_e: T,
+        x_f: T,
         dt: T,
         fdot_weight: T,
         exhaust_open: bool,
@@ -194,10 +219,27 @@ impl<T: Real> ContactDetector<T> {
             self.in_contact += dt;
             if self.f_dot >= T::zero() {
                 self.f_before_drop = f_e;
+                self.x_before_drop = x_f;
             }
             let armed = lasted(self.in_contact, p.loss_arm, dt);
             let deep = f_e < self.f_before_drop * (T::one() - p.loss_depth);
-            if armed && self.f_dot < p.mu_cld && deep && !exhaust_open {
+            // The fall must have begun before this sample. The estimate of a
+            // held grasp can dip for a single sample (an ADC step of P2
+            // moves ŷ by tens of micrometres at once, and the observer's
+            // gain rises on it): from a rising or flat F_e, that one sample
+            // reached both the rate and the depth and latched a loss on a
+            // held grasp (the tolerance study: 11 of 40 units, 100-600 ms
+            // after the onset, each one then missing the real loss that
+            // followed). A lost object's force falls through the observer's
+            // lag over many samples, so Ḟ_e is already negative the sample
+            // before the rule is met, and the check costs it no time.
+            let was_falling = self.falling;
+            self.falling = self.f_dot < T::zero();
+            // x_f decreases as the fingers close. NaN (no x_f) compares as
+            // unordered: the check is not made.
+            let closed_by = self.x_before_drop - x_f;
+            let travelled = !matches!(closed_by.partial_cmp(&p.loss_travel), Some(core::cmp::Ordering::Less));
+            if was_falling && travelled && armed && self.f_dot < p.mu_cld && deep && !exhaust_open {
                 self.contact = false;
                 self.contact_lost = true;
                 self.disarmed = true;
@@ -222,7 +264,9 @@ impl<T: Real> ContactDetector<T> {
                 self.timer += dt;
                 if lasted(self.timer, p.debounce, dt) {
                     self.in_contact = T::zero();
+                    self.falling = false;
                     self.f_before_drop = f_e;
+                    self.x_before_drop = x_f;
                     self.contact = true;
                     self.contact_lost = false;
                     self.timer = T::zero();
@@ -466,6 +510,54 @@ mod tests {
         assert!(lost && d.contact_lost);
     }
 
+    /// One sample of a held grasp's estimate dips by a third (what one ADC
+    /// step of P2 did to the estimate on the plant: 3.0 → 1.9 N and back)
+    /// from a level or rising F_e: not a loss. The same depth reached by a
+    /// fall that began before it is one (see the exponential above).
+    #[test]
+    fn a_single_sample_dip_of_a_held_grasp_is_not_a_loss() {
+        let p = params();
+        let mut d = ContactDetector::<f64>::default();
+        for k in 0..200 {
+            // Held at 3 N, rising a little, armed long since.
+            d.update(2.9 + 0.1 * (k as f64 / 200.0), DT, false, &p);
+        }
+        assert!(d.contact);
+        for f in [1.9, 2.9, 3.0, 3.0, 1.95, 2.95, 3.0] {
+            assert_ne!(d.update(f, DT, false, &p), ContactEvent::Lost, "dip to {f}");
+        }
+        assert!(d.contact && !d.contact_lost);
+        // A real fall: 3 N through a 10 ms lag towards 0, the loss within 5 samples.
+        let lost = (1..=5).any(|k| d.update(3.0 * (-(k as f64) * DT * 100.0).exp(), DT, false, &p) == ContactEvent::Lost);
+        assert!(lost && d.contact_lost);
+    }
+
+    /// With the fingertip known, a fall that reaches the rate and the depth
+    /// is a loss only once the tip has closed by `loss_travel` since it
+    /// began: a lost object no longer stops the fingers.
+    #[test]
+    fn a_loss_needs_the_fingers_to_close() {
+        let p = params();
+        let w = fdot_blend(DT, p.tau_fdot);
+        let run = |closing: f64| {
+            let mut d = ContactDetector::<f64>::default();
+            for _ in 0..200 {
+                d.update_blended(3.0, 0.017, DT, w, false, false, &p);
+            }
+            assert!(d.contact);
+            // The force falls through a 10 ms lag; the tip closes at `closing` m/s.
+            (1..=40).find(|&k| {
+                let (f, x) = (3.0 * (-(k as f64) * DT * 100.0).exp(), 0.017 - closing * k as f64 * DT);
+                d.update_blended(f, x, DT, w, false, false, &p) == ContactEvent::Lost
+            })
+        };
+        // Released, the fingers close at 0.1 m/s: 0.5 mm after 5 ms.
+        assert!(matches!(run(0.1), Some(k) if (5..=6).contains(&k)), "{:?}", run(0.1));
+        // The same fall with the fingers held still is no loss (it ends as a
+        // release once F_e stays below the release threshold).
+        assert_eq!(run(0.0), None);
+    }
+
     #[test]
     fn decaying_estimate_after_loss_does_not_retrigger() {
         let p = params();
@@ -516,28 +608,28 @@ mod tests {
         let mut d = ContactDetector::<f64>::default();
         // A stop impact reported as 5 N: no contact however long it lasts.
         for _ in 0..200 {
-            assert_eq!(d.update_blended(5.0, DT, w, false, true, &p), ContactEvent::None);
+            assert_eq!(d.update_blended(5.0, f64::NAN, DT, w, false, true, &p), ContactEvent::None);
         }
         assert!(!d.contact);
         // Off the stop the same force is a contact after the debounce.
         let mut onset = None;
         for k in 1..=10 {
-            if d.update_blended(5.0, DT, w, false, false, &p) == ContactEvent::Onset {
+            if d.update_blended(5.0, f64::NAN, DT, w, false, false, &p) == ContactEvent::Onset {
                 onset = Some(k);
                 break;
             }
         }
         assert_eq!(onset, Some(2));
         // Reaching the stop during the contact, exhaust closed: a loss at once.
-        assert_eq!(d.update_blended(5.0, DT, w, false, true, &p), ContactEvent::Lost);
+        assert_eq!(d.update_blended(5.0, f64::NAN, DT, w, false, true, &p), ContactEvent::Lost);
         assert!(d.contact_lost && !d.contact);
         // The same with the exhaust open is a release.
         let mut d = ContactDetector::<f64>::default();
         for _ in 0..10 {
-            d.update_blended(5.0, DT, w, true, false, &p);
+            d.update_blended(5.0, f64::NAN, DT, w, true, false, &p);
         }
         assert!(d.contact);
-        assert_eq!(d.update_blended(5.0, DT, w, true, true, &p), ContactEvent::Release);
+        assert_eq!(d.update_blended(5.0, f64::NAN, DT, w, true, true, &p), ContactEvent::Release);
         assert!(!d.contact && !d.contact_lost);
     }
 

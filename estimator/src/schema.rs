@@ -245,6 +245,9 @@ macro_rules! for_each_param {
                 loss_depth: Real = 0.2;
                     708, Tunable, "", "", [non_negative, below(1.0, "must be below 1 (a fraction of the force before the drop)")], "Fig. 18",
                     "Contact loss also needs F_e to fall this fraction below its level before the drop (a lost object takes all of the force; valve and ringing dips take less)";
+                loss_travel: Real = 0.5e-3;
+                    709, Tunable, "m", "mm", [non_negative], "Fig. 18",
+                    "Contact loss also needs the fingertip to have closed this far since the fall began (a lost object no longer stops the fingers; a dip of the estimate moves them less)";
             }
             passive: PassiveParams = mech_passive_params {
                 leak_threshold: Real = 1e-3;

@@ -78,8 +78,6 @@ struct PeriodGains<T> {
     observer: AdaptiveGains<T>,
     /// [`crate::detection::fdot_blend`].
     fdot: T,
-    /// 1 − exp(−dt/τ) of the tube's Ṗ1 low-pass ([`crate::tube::TAU_RATE`]).
-    tube: T,
 }
 
 impl<T: Real> PeriodGains<T> {
@@ -97,7 +95,6 @@ impl<T: Real> PeriodGains<T> {
             ),
             observer: AdaptiveGains::new(p.observer.K_O, p.observer.K_max, p.observer.n_sigma, dt),
             fdot: crate::detection::fdot_blend(dt, p.detect.tau_fdot),
-            tube: crate::detection::fdot_blend(dt, c::<T>(crate::tube::TAU_RATE)),
         }
     }
 }
@@ -477,7 +474,15 @@ fn chamber_pressure<T: Real>(s: &mut EstimatorState<T>, prm: &Params<T>, a: &Acc
         area: crate::tube::chamber_area(prm.bellows.d, prm.bellows.D0),
         s1: prm.calib.S1,
     };
-    a.p1 - s.tube.drop(a.p1, t.y, t.v, a.dt, a.gains.tube, &tube)
+    let flow = match (a.input.valve_inflate, a.input.valve_exhaust) {
+        (true, false) => crate::tube::Flow::Inflating,
+        (false, true) => crate::tube::Flow::Exhausting,
+        // Both open vents the supply through the manifold: no sign to trust.
+        _ => crate::tube::Flow::Closed,
+    };
+    a.p1 - s
+        .tube
+        .drop(a.p1, t.y, t.v, a.dt, flow, &tube)
 }
 
 /// Stage 5: θ from the inverse of A7 and θ̇ = ẏ / (∂y/∂θ) (A11). Beyond the
@@ -586,6 +591,7 @@ fn detect_contact<T: Real>(
 ) {
     match s.contact.update_blended(
         f.F_e,
+        x_f,
         a.dt,
         a.gains.fdot,
         a.input.valve_exhaust,

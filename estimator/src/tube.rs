@@ -56,12 +56,29 @@ pub const GAMMA: f64 = 1.4;
 /// the mass flow of (T2).
 pub const P_REF: f64 = 1.185 * 287.05 * 293.15;
 
+/// Response time of the solenoid valves, s: when both close, the manifold
+/// settles to the chamber's pressure as the flow through the closing valve
+/// stops, and the drop decays with this time constant instead of following
+/// (T1). Miniature 2/2 valves list 2–10 ms; 3 ms is typical.
+pub const TAU_VALVE: f64 = 0.003;
+
+/// Which way the valves make the air flow through the tube.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Flow {
+    /// Inflation valve open: into the chamber, the manifold above it (ΔP ≥ 0).
+    Inflating,
+    /// Exhaust valve open: out of the chamber, the manifold below it (ΔP ≤ 0).
+    Exhausting,
+    /// Both closed: the manifold settles onto the chamber's pressure.
+    Closed,
+}
+
 /// Largest drop taken, as a fraction of P1: beyond a quarter the small-drop
 /// form of (T2) no longer holds, and a drop that large is a fault, not a tube.
 pub const MAX_DROP: f64 = 0.25;
 
-/// State of the drop estimate: the last reading and the filtered rate.
-/// (Two numbers only: the C API's storage has little room to spare.)
+/// State of the drop estimate: the last reading, the filtered rate and the
+/// last drop. (Three numbers only: the C API's storage has little room to spare.)
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize, Default)]
 pub struct TubeState<T> {
     /// P1 reading of the previous sample, Pa (absolute); 0 before the first
@@ -69,6 +86,8 @@ pub struct TubeState<T> {
     pub p_prev: T,
     /// Filtered Ṗ1, Pa/s.
     pub rate: T,
+    /// ΔP of the last sample, Pa.
+    pub drop: T,
 }
 
 /// The tube and chamber constants (T1–T2) the drop needs.
@@ -84,9 +103,20 @@ pub struct Tube<T> {
 
 impl<T: Real> TubeState<T> {
     /// Feeds the sample's P1 (Pa, absolute) taken `dt` after the last one,
-    /// with ŷ (m) and ẏ (m/s), and `weight` = 1 − exp(−dt/[`TAU_RATE`]);
-    /// returns ΔP (T2), Pa: the chamber is at P1 − ΔP.
-    pub fn drop(&mut self, p1: T, y: T, y_dot: T, dt: T, weight: T, tube: &Tube<T>) -> T {
+    /// with ŷ (m) and ẏ (m/s) and the valves' `flow`; returns ΔP (T2), Pa:
+    /// the chamber is at P1 − ΔP. Both first-order lags (the rate's low-pass
+    /// and the drop's decay) are discretised by backward Euler, weight
+    /// dt/(τ + dt): stable for any dt, and no exponential per sample.
+    ///
+    /// The valves fix the sign of the flow. The manifold is a small volume,
+    /// so at a valve's closing its pressure falls (or rises) onto the
+    /// chamber's within the valve's response while the chamber itself
+    /// barely moves; Ṗ1 is then the manifold's, not the chamber's, and (T1)
+    /// would read a flow of the wrong sign. So with the inflation valve
+    /// open ΔP ≥ 0, with the exhaust open ΔP ≤ 0, and with both closed the
+    /// last ΔP decays with [`TAU_VALVE`].
+    pub fn drop(&mut self, p1: T, y: T, y_dot: T, dt: T, flow: Flow, tube: &Tube<T>) -> T {
+        let weight = dt / (c::<T>(TAU_RATE) + dt);
         if self.p_prev > T::zero() {
             self.rate += weight * ((p1 - self.p_prev) / dt - self.rate);
             // As for the detection's rate (crate::detection::FDOT_FLUSH): a
@@ -100,13 +130,22 @@ impl<T: Real> TubeState<T> {
         self.p_prev = p1;
         let q = tube.area * ((tube.s1 + y) * self.rate / c::<T>(GAMMA) + p1 * y_dot);
         let cp = tube.conductance * c::<T>(P_REF);
-        let drop = q * q.abs() / (c::<T>(2.0) * cp * cp * p1);
+        let mut drop = q * q.abs() / (c::<T>(2.0) * cp * cp * p1);
         if drop.partial_cmp(&T::zero()).is_none() {
             // 0/0: no flow through a conductance so small that C² underflows.
-            return T::zero();
+            drop = T::zero();
         }
         let cap = c::<T>(MAX_DROP) * p1;
-        drop.max(-cap).min(cap)
+        drop = match flow {
+            Flow::Inflating => drop.max(T::zero()).min(cap),
+            Flow::Exhausting => drop.max(-cap).min(T::zero()),
+            Flow::Closed => self.drop * c::<T>(TAU_VALVE) / (c::<T>(TAU_VALVE) + dt),
+        };
+        if drop.abs() < c::<T>(crate::detection::FDOT_FLUSH) {
+            drop = T::zero();
+        }
+        self.drop = drop;
+        drop
     }
 }
 
@@ -136,12 +175,11 @@ mod tests {
         let t = tube();
         let (dt, rate) = (1e-3, 1.0e6); // 1 kPa/ms
         let mut s = TubeState::<f64>::default();
-        let w = -(-(dt / TAU_RATE)).exp_m1();
         let mut p = 120e3;
         let mut pc = 0.0;
         for _ in 0..50 {
             p += rate * dt;
-            pc = p - s.drop(p, 0.0, 0.0, dt, w, &t);
+            pc = p - s.drop(p, 0.0, 0.0, dt, Flow::Inflating, &t);
         }
         let m_dot = t.area * t.s1 * rate / GAMMA / (287.05 * 293.15);
         let rho0 = 1.185;
@@ -155,17 +193,16 @@ mod tests {
     #[test]
     fn exhaust_reverses_the_sign_and_rest_gives_none() {
         let t = tube();
-        let w = -(-(1e-3 / TAU_RATE)).exp_m1();
         let mut s = TubeState::<f64>::default();
         let mut p = 200e3;
         let mut d = 0.0;
         for _ in 0..50 {
             p -= 1e3;
-            d = s.drop(p, 0.0, 0.0, 1e-3, w, &t);
+            d = s.drop(p, 0.0, 0.0, 1e-3, Flow::Exhausting, &t);
         }
         assert!(d < -1e3, "{d}");
         for _ in 0..2000 {
-            d = s.drop(p, 0.0, 0.0, 1e-3, w, &t);
+            d = s.drop(p, 0.0, 0.0, 1e-3, Flow::Exhausting, &t);
         }
         assert_eq!(d, 0.0);
         assert_eq!(s.rate, 0.0);
@@ -175,22 +212,48 @@ mod tests {
     /// C² underflows to 0 for C = 1e-200 (f64) and 1e-30 (f32).
     #[test]
     fn extreme_conductances_stay_finite() {
-        let w = -(-(1e-3 / TAU_RATE)).exp_m1();
         for c_t in [1e-200, 1e-30, 1e-12, 1e-8, 1e3, f64::MAX] {
             let t = Tube { conductance: c_t, ..tube() };
             let mut s = TubeState::<f64>::default();
             for k in 0..20 {
                 let p = if k < 10 { 150e3 } else { 150e3 + 1e3 * k as f64 };
-                let d = s.drop(p, 0.0, 0.0, 1e-3, w, &t);
+                let d = s.drop(p, 0.0, 0.0, 1e-3, Flow::Inflating, &t);
                 assert!(d.is_finite() && d.abs() <= MAX_DROP * p, "C = {c_t:e}: {d}");
             }
             let t32 = Tube { conductance: c_t as f32, area: t.area as f32, s1: t.s1 as f32 };
             let mut s32 = TubeState::<f32>::default();
             for p in [150e3f32, 150e3, 151e3, 152e3] {
-                let d = s32.drop(p, 0.0, 0.0, 1e-3, w as f32, &t32);
+                let d = s32.drop(p, 0.0, 0.0, 1e-3, Flow::Inflating, &t32);
                 assert!(d.is_finite(), "f32 C = {c_t:e}: {d}");
             }
         }
+    }
+
+    /// At the inflation valve's closing the manifold's pressure falls onto
+    /// the chamber's: Ṗ1 < 0, which (T1) would take for an exhaust. The
+    /// drop must instead decay from its last value with TAU_VALVE, and
+    /// never change sign.
+    #[test]
+    fn a_closing_valve_lets_the_drop_decay_without_changing_sign() {
+        let t = tube();
+        let dt = 1e-3;
+        let mut s = TubeState::<f64>::default();
+        let mut p = 120e3;
+        let mut d0 = 0.0;
+        for _ in 0..30 {
+            p += 1e3;
+            d0 = s.drop(p, 0.0, 0.0, dt, Flow::Inflating, &t);
+        }
+        let mut prev = d0;
+        for k in 1..=10 {
+            p -= 2e3;
+            let d = s.drop(p, 0.0, 0.0, dt, Flow::Closed, &t);
+            assert!(d >= 0.0 && d <= prev, "sample {k}: {d} after {prev}");
+            assert!((d - d0 * (TAU_VALVE / (TAU_VALVE + dt)).powi(k)).abs() < 1e-6 * d0);
+            prev = d;
+        }
+        // Re-opened, a falling reading is no inflow: no drop, not a negative one.
+        assert_eq!(s.drop(p - 2e3, 0.0, 0.0, dt, Flow::Inflating, &t), 0.0);
     }
 
     /// A sealed chamber compressed adiabatically (P V^γ constant) has no
@@ -199,8 +262,7 @@ mod tests {
     fn an_adiabatic_compression_has_no_flow() {
         let t = tube();
         let (dt, v) = (1e-3, -0.05); // the chamber shortens at 50 mm/s
-        let w = -(-(dt / TAU_RATE)).exp_m1();
-        let mut s = TubeState::<f64>::default();
+        let (mut s, mut s2) = (TubeState::<f64>::default(), TubeState::<f64>::default());
         let (p0, l0) = (150e3, t.s1);
         let mut drop_max: f64 = 0.0;
         for k in 0..100 {
@@ -208,7 +270,7 @@ mod tests {
             let p = p0 * (l0 / (t.s1 + y)).powf(GAMMA);
             // ẏ of the chamber and the filtered Ṗ differ by the filter's lag;
             // after it settles the flow is the rounding of the lag only.
-            let d = s.drop(p, y, v, dt, w, &t);
+            let d = s.drop(p, y, v, dt, Flow::Inflating, &t) - s2.drop(p, y, v, dt, Flow::Exhausting, &t);
             if k > 20 {
                 drop_max = drop_max.max(d.abs());
             }
