@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="Mechanoreception" guid="{ce367094-d215-5701-90a6-a6c1e17feb32}" description="Pressure-only proprioception and contact sensing for an antagonistic-bellows soft gripper" author="mechanoreception project" version="0.1.0" generationTool="mechanoreception-fmu 0.1.0 (Rust fmi2 layer)" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="Mechanoreception" guid="{cbcf8794-9630-579c-956b-4bfa63233289}" description="Pressure-only proprioception and contact sensing for an antagonistic-bellows soft gripper" author="mechanoreception project" version="0.1.0" generationTool="mechanoreception-fmu 0.1.0 (Rust fmi2 layer)" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="Mechanoreception" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="Pa">
@@ -205,6 +205,9 @@
     </ScalarVariable>
     <ScalarVariable name="actuator.C_tube" valueReference="402" description="Sonic conductance of the tube between the P1 sensor and the active chamber; F_a uses the chamber pressure P1 - dP of that flow (0: sensor on the chamber, no drop)" causality="parameter" variability="tunable">
       <Real unit="m3/(s Pa)" displayUnit="dm3/(s bar)" min="0" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="actuator.tau_line" valueReference="403" description="Time constant of the line to the P1 sensor (its transit time l/c); F_a uses P1 + tau_line dP1/dt (0: no line)" causality="parameter" variability="tunable">
+      <Real unit="s" displayUnit="ms" min="0" start="0"/>
     </ScalarVariable>
     <ScalarVariable name="linkage.L" valueReference="500" description="|AB|, slider-to-crank link" causality="parameter" variability="fixed">
       <Real unit="m" displayUnit="mm" min="0" start="0.03"/>

@@ -127,6 +127,9 @@ pub struct mech_actuator_params {
     /// chamber, m^3/(s Pa); F_a uses the chamber pressure P1 - dP of the
     /// flow (0: sensor on the chamber, no correction).
     pub C_tube: f64,
+    /// Time constant of the line to the P1 sensor, s; F_a uses
+    /// P1 + tau_line dP1/dt (0: no line).
+    pub tau_line: f64,
 }
 
 /// One side of the 6-bar linkage, paper Table 2 (`linkage.*`), SI.

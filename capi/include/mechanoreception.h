@@ -177,6 +177,11 @@ typedef struct mech_actuator_params {
    * flow (0: sensor on the chamber, no correction).
    */
   double C_tube;
+  /**
+   * Time constant of the line to the P1 sensor, s; F_a uses
+   * P1 + tau_line dP1/dt (0: no line).
+   */
+  double tau_line;
 } mech_actuator_params;
 
 /**

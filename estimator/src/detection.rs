@@ -10,7 +10,11 @@
 //!   is the commanded release, not a loss. `contact_lost` latches until the next
 //!   contact onset (or a reset); after a loss, a new onset needs F_e to fall below
 //!   the release threshold first, so the decaying estimate of the lost object
-//!   cannot re-trigger contact.
+//!   cannot re-trigger contact. Besides the rate, a loss needs the depth
+//!   (`loss_depth`), a fall that began before the sample, and, where the
+//!   fingertip is known, the fingers closing by `loss_travel` since the fall
+//!   began: the kinematic sign of an object gone, which a dip of the
+//!   estimate lacks (see the fields).
 //! - Object stiffness (Fig. 15–16): from the onset B_i, the ratio ΔF/Δx of
 //!   force change to compression. Here it is a recursive least-squares fit of
 //!   ΔF = k Δx + b over the whole contact phase. The intercept b absorbs the

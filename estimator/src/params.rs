@@ -91,6 +91,14 @@ pub struct Actuator<T> {
     /// is the paper's sensor on the chamber: no correction. The catalogue
     /// values of a tube and its push-in fittings are the number to enter.
     pub C_tube: T,
+    /// Time constant of the line between the active chamber and the P1
+    /// sensor, s: about its acoustic transit time ℓ/c (1.5 ms for 0.5 m).
+    ///
+    /// Why: the reading lags the pressure by τ, P1 ≈ P(t − τ) ≈ P − τ Ṗ, so
+    /// while the chamber fills at 1 kPa/ms it reads 1.5 kPa low, the same
+    /// order as the tube's drop of the opposite sign; F_a uses
+    /// P1 + τ Ṗ1 − ΔP ([`crate::tube`]). 0, the default, is no line.
+    pub tau_line: T,
 }
 
 /// Observer constants (`observer.*`).

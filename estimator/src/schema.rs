@@ -128,6 +128,9 @@ macro_rules! for_each_param {
                 C_tube: Real = 0.0;
                     402, Tunable, "m3/(s Pa)", "dm3/(s bar)", [non_negative], "Eq. 25",
                     "Sonic conductance of the tube between the P1 sensor and the active chamber; F_a uses the chamber pressure P1 - dP of that flow (0: sensor on the chamber, no drop)";
+                tau_line: Real = 0.0;
+                    403, Tunable, "s", "ms", [non_negative], "Eq. 25",
+                    "Time constant of the line to the P1 sensor (its transit time l/c); F_a uses P1 + tau_line dP1/dt (0: no line)";
             }
             linkage: Linkage = mech_linkage_params {
                 L: Real = 0.030;

@@ -461,12 +461,13 @@ fn track_velocity<T: Real>(s: &mut EstimatorState<T>, a: &Accepted<T>, y_meas: T
 }
 
 /// Stage 4b: the active chamber's pressure behind the tube from the P1
-/// sensor ([`crate::tube`], T1–T2), from the flow that ŷ, ẏ and Ṗ1 show.
-/// With `actuator.C_tube` = 0 (the sensor on the chamber) it is P1.
+/// sensor ([`crate::tube`], T1–T2), from the flow that ŷ, ẏ and Ṗ1 show,
+/// and the sensor line's lag τ Ṗ1. With `actuator.C_tube` and
+/// `actuator.tau_line` both 0 (the sensor on the chamber) it is P1.
 #[inline(always)]
 fn chamber_pressure<T: Real>(s: &mut EstimatorState<T>, prm: &Params<T>, a: &Accepted<T>, t: &Tracked<T>) -> T {
-    let c_tube = prm.actuator.C_tube;
-    if c_tube <= T::zero() {
+    let (c_tube, tau_line) = (prm.actuator.C_tube, prm.actuator.tau_line);
+    if c_tube <= T::zero() && tau_line <= T::zero() {
         return a.p1;
     }
     let tube = crate::tube::Tube {
@@ -480,9 +481,9 @@ fn chamber_pressure<T: Real>(s: &mut EstimatorState<T>, prm: &Params<T>, a: &Acc
         // Both open vents the supply through the manifold: no sign to trust.
         _ => crate::tube::Flow::Closed,
     };
-    a.p1 - s
-        .tube
-        .drop(a.p1, t.y, t.v, a.dt, flow, &tube)
+    let drop = s.tube.drop(a.p1, t.y, t.v, a.dt, flow, &tube);
+    // The line's lag, P1 ≈ P − τ Ṗ (Actuator::tau_line), then the drop (T2).
+    a.p1 + tau_line * s.tube.rate - drop
 }
 
 /// Stage 5: θ from the inverse of A7 and θ̇ = ẏ / (∂y/∂θ) (A11). Beyond the

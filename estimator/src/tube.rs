@@ -32,7 +32,10 @@
 //! ```
 //!
 //! with ρ0 = 1.185 kg/m³ at T0 = 293.15 K (ISO 6358's reference air), and
-//! the chamber is at P1 − ΔP. Ṗ1 is the sample difference of the reading
+//! the chamber is at P1 − ΔP. The sensor's own line lags it by
+//! `actuator.tau_line` τ, P1 ≈ P(t − τ), which F_a undoes with + τ Ṗ1 (a
+//! lag of 1.5 kPa while the chamber fills at 1 kPa/ms, as large as the drop
+//! at high pressure and of the other sign). Ṗ1 is the sample difference of the reading
 //! through a first-order low-pass of [`TAU_RATE`]; ẏ is the tracking
 //! filter's. Q is signed, so an exhaust (Q < 0) raises the chamber's
 //! pressure over the manifold's. With both valves closed Q is the sealed
@@ -42,11 +45,13 @@
 use crate::{c, Real};
 use serde::{Deserialize, Serialize};
 
-/// Time constant of the low-pass on Ṗ1, s: 2 ms, as long as the valve's
-/// own response (a few ms) so the correction rises with the flow, and long
-/// enough that the sensor noise (80 Pa at 1 kHz, a raw rate of 110 kPa/s)
-/// adds only a few Pa to ΔP, which is quadratic in it.
-pub const TAU_RATE: f64 = 0.002;
+/// Time constant of the low-pass on Ṗ1, s: 5 ms, longer than the valve's
+/// own response (a few ms), over which the small manifold jumps by ΔP when
+/// a valve opens (a rate that is the manifold's, not the chamber's), and
+/// long enough that the sensor noise (80 Pa at 1 kHz, a raw rate of
+/// 110 kPa/s, 34 kPa/s filtered) adds only a few Pa to ΔP, which is
+/// quadratic in it, and some 50 Pa to the line's τ Ṗ1.
+pub const TAU_RATE: f64 = 0.005;
 
 /// Heat-capacity ratio γ of air (T1).
 pub const GAMMA: f64 = 1.4;
@@ -116,18 +121,10 @@ impl<T: Real> TubeState<T> {
     /// open ΔP ≥ 0, with the exhaust open ΔP ≤ 0, and with both closed the
     /// last ΔP decays with [`TAU_VALVE`].
     pub fn drop(&mut self, p1: T, y: T, y_dot: T, dt: T, flow: Flow, tube: &Tube<T>) -> T {
-        let weight = dt / (c::<T>(TAU_RATE) + dt);
-        if self.p_prev > T::zero() {
-            self.rate += weight * ((p1 - self.p_prev) / dt - self.rate);
-            // As for the detection's rate (crate::detection::FDOT_FLUSH): a
-            // held reading must not leave a subnormal behind.
-            if self.rate.abs() < c::<T>(crate::detection::FDOT_FLUSH) {
-                self.rate = T::zero();
-            }
-        } else {
-            self.rate = T::zero();
+        self.track_rate(p1, dt);
+        if tube.conductance <= T::zero() {
+            return T::zero();
         }
-        self.p_prev = p1;
         let q = tube.area * ((tube.s1 + y) * self.rate / c::<T>(GAMMA) + p1 * y_dot);
         let cp = tube.conductance * c::<T>(P_REF);
         let mut drop = q * q.abs() / (c::<T>(2.0) * cp * cp * p1);
@@ -146,6 +143,24 @@ impl<T: Real> TubeState<T> {
         }
         self.drop = drop;
         drop
+    }
+}
+
+impl<T: Real> TubeState<T> {
+    /// The filtered Ṗ1 (Pa/s) after feeding the reading `p1` taken `dt` after the last.
+    fn track_rate(&mut self, p1: T, dt: T) {
+        let weight = dt / (c::<T>(TAU_RATE) + dt);
+        if self.p_prev > T::zero() {
+            self.rate += weight * ((p1 - self.p_prev) / dt - self.rate);
+            // As for the detection's rate (crate::detection::FDOT_FLUSH): a
+            // held reading must not leave a subnormal behind.
+            if self.rate.abs() < c::<T>(crate::detection::FDOT_FLUSH) {
+                self.rate = T::zero();
+            }
+        } else {
+            self.rate = T::zero();
+        }
+        self.p_prev = p1;
     }
 }
 

@@ -183,10 +183,12 @@ def cosimulate(scenario: Scenario, dt: float = 1e-3, plant_params: dict | None =
     pp = dict(scenario.plant_params)
     pp.update(plant_params or {})
     ep = dict(scenario.estimator_params)
+    # A gripper built without that tube or line (the P1 sensor on the
+    # chamber, the legacy profile): its estimator is told so.
     if pp.get("tube.C_chamber") == 0.0 and "actuator.C_tube" in ep:
-        # A gripper built without that tube (the P1 sensor on the chamber,
-        # the legacy profile): its estimator is told so.
         ep["actuator.C_tube"] = 0.0
+    if pp.get("tube.tau_line1") == 0.0 and "actuator.tau_line" in ep:
+        ep["actuator.tau_line"] = 0.0
     ep.update(estimator_params or {})
     plant = Fmu(plant_fmu).setup(pp)
     est = Fmu(estimator_fmu).setup(ep)

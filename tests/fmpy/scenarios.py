@@ -23,11 +23,14 @@ MM = 1e-3
 #: estimator/src/tube.rs). A unit's real tube differs from the catalogue
 #: (the tolerance study draws it within +-20 %), which the estimator does not know.
 TUBE_CATALOGUE = 1e-8
+#: The line from the chamber to the P1 sensor lags it by about its transit
+#: time: 0.5 m at 343 m/s (actuator.tau_line).
+LINE_TRANSIT = 0.5 / 343.0
 
 #: The estimator reads the plant's gauge sensors and knows the tube's
 #: catalogue conductance; everything else is the FMU's defaults plus the
 #: calibration baked into it.
-ESTIMATOR = {"gauge_inputs": True, "actuator.C_tube": TUBE_CATALOGUE}
+ESTIMATOR = {"gauge_inputs": True, "actuator.C_tube": TUBE_CATALOGUE, "actuator.tau_line": LINE_TRANSIT}
 
 
 class OnOff:

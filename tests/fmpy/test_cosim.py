@@ -167,11 +167,10 @@ def test_contact_loss_latency(runs):
     assert m["false_alarms"] == 0, m
 
 
-# Legacy profile: on the realistic one the grasp cycles give 4 contact
-# episodes for 3 grasps (measured 2026-12-15), a re-contact the transients
-# issue has still to remove.
-def test_no_false_contact_loss_over_grasp_hold_release(runs_legacy):
-    sc, r, m = runs_legacy("grasp_cycles")
+# On the realistic profile since the estimator knows the P1 sensor's tube
+# (before, the grasp cycles gave 4 contact episodes for 3 grasps there).
+def test_no_false_contact_loss_over_grasp_hold_release(runs):
+    sc, r, m = runs("grasp_cycles")
     assert m["contacts"] == 3, m
     assert m["alarms"] == 0, m
 

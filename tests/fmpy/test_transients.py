@@ -39,14 +39,15 @@ def runs(tmp_path_factory):
     return runs_on(tmp_path_factory, None)
 
 
-# The tests that take this fixture meet their targets only on the plant they
-# were designed on, the legacy profile (profiles.py). Measured on the
-# realistic profile on 2026-12-15, the same scenarios give: 1 false contact
-# in the contact-loss run (target 0; 11 before the transients work), +-2
-# F_e_sigma coverage of 57 % in the contact-loss run (target 90-98 %), y
-# error max / mean 0.278 / 0.038 mm (before: 0.23 / 0.025 mm). They are
-# reported, not hidden: the demo report and the study score the realistic
-# plant over whole runs.
+# The test that takes this fixture meets its target only on the plant it was
+# designed on, the legacy profile (profiles.py): on the realistic profile
+# the y error max / mean is 0.278 / 0.038 mm (before: 0.23 / 0.025 mm;
+# measured 2026-12-15). It is reported, not hidden: the demo report and the
+# study score the realistic plant over whole runs. The contact, loss, force
+# and coverage tests were pinned here too until the estimator took F_a from
+# the chamber's pressure behind the P1 sensor's tube and line
+# (actuator.C_tube, actuator.tau_line) and the loss rule required the
+# fingers to close; they now run on the realistic profile with the same bars.
 @pytest.fixture(scope="module")
 def runs_legacy(tmp_path_factory):
     return runs_on(tmp_path_factory, LEGACY_PLANT)
@@ -60,8 +61,8 @@ def after_losses(r, loss_times, width):
     return w
 
 
-def test_contact_loss_with_stop_ringing_gives_no_false_contact(runs_legacy):
-    sc, r, m = runs_legacy("contact_loss")
+def test_contact_loss_with_stop_ringing_gives_no_false_contact(runs):
+    sc, r, m = runs("contact_loss")
     ev = M.contact_events(r)
     stop = r["est.at_stop"].astype(bool)
     # The scenario really drives the slider onto the stop after each loss:
@@ -95,9 +96,7 @@ def test_stop_impact_stays_under_the_force_bound(runs):
     assert np.all(r["est.F_e"][stop] <= 0.0)
 
 
-# contact_loss on the legacy profile: on the realistic one its whole-run p99
-# is 0.618 N (target 0.6 N; measured 2026-12-15). The other three pass there.
-@pytest.mark.parametrize("name,profile", [("contact_loss", "runs_legacy"), ("grasp_cycles", "runs"),
+@pytest.mark.parametrize("name,profile", [("contact_loss", "runs"), ("grasp_cycles", "runs"),
                                           ("spring_force", "runs"), ("force_control", "runs")])
 def test_whole_run_force_error(request, name, profile):
     sc, r, _ = request.getfixturevalue(profile)(name)
@@ -113,21 +112,21 @@ def test_spring_onset_error_within_bound(runs):
     assert M.force_whole_run(r)["onset"]["max"] <= T["F_max"]
 
 
-def test_contact_onset_latency(runs_legacy):
+def test_contact_onset_latency(runs):
     for name in ("contact_loss", "grasp_cycles", "spring_force"):
-        _, r, _ = runs_legacy(name)
+        _, r, _ = runs(name)
         ev = M.contact_events(r)
         assert ev["onset_latencies"], name
         assert max(ev["onset_latencies"]) <= T["onset_latency"], (name, ev)
         assert ev["false_contacts"] == 0, (name, ev)
 
 
-def test_sigma_coverage_over_whole_runs(runs_legacy):
+def test_sigma_coverage_over_whole_runs(runs):
     """±2 F_e_sigma holds the true force 90-98 % of the time over the whole
     contact runs pooled, and in each one at least 90 %."""
     inside = total = 0
     for name in ("contact_loss", "grasp_cycles", "spring_force", "force_control"):
-        _, r, _ = runs_legacy(name)
+        _, r, _ = runs(name)
         k = r.t >= M.first_contact(r)
         ok = np.abs(r["est.F_e"] - r["true_F_e"])[k] <= 2.0 * r["est.F_e_sigma"][k]
         assert ok.mean() >= T["coverage"][0], (name, ok.mean())
