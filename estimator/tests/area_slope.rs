@@ -48,7 +48,16 @@ fn with_no_slope_every_output_is_bit_identical_to_the_constant_area() {
 }
 
 /// See [`with_no_slope_every_output_is_bit_identical_to_the_constant_area`].
-const RECORDED_BEFORE_THE_SLOPE: u64 = 0x6f52_38ce_60a5_95b1;
+///
+/// Re-recorded (was 0x6f52_38ce_60a5_95b1) when the contact-loss rule came
+/// to need a fall begun before the sample and the fingers closing by
+/// `detect.loss_travel`: that changes which samples carry `contact` and
+/// `contact_lost`, and with the contact episodes the stiffness fit. y,
+/// y_dot, θ, x_f, F_e and F_e_sigma do not depend on the detection, and the
+/// new tube stage is skipped at its defaults (`actuator.C_tube` =
+/// `actuator.tau_line` = 0), so what this test proves, a slope of 0 giving
+/// the constant area's outputs bit for bit, still holds.
+const RECORDED_BEFORE_THE_SLOPE: u64 = 0xdf5c_f418_93c5_8dc3;
 
 /// A static held grasp at y_hold: P2 from Boyle (Eq. 20), P1 above what the
 /// spring needs, valves closed. Returns the mean F_e over the last 0.5 s of 2 s.
