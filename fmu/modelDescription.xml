@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="Mechanoreception" guid="{d4c17c80-82e8-54fd-8fff-83fbbe93ee48}" description="Pressure-only proprioception and contact sensing for an antagonistic-bellows soft gripper" author="mechanoreception project" version="0.1.0" generationTool="mechanoreception-fmu 0.1.0 (Rust fmi2 layer)" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="Mechanoreception" guid="{71bd793b-202e-5b78-b655-a25cd7eac239}" description="Pressure-only proprioception and contact sensing for an antagonistic-bellows soft gripper" author="mechanoreception project" version="0.1.0" generationTool="mechanoreception-fmu 0.1.0 (Rust fmi2 layer)" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="Mechanoreception" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="Pa">
@@ -65,6 +65,10 @@
     </Unit>
     <Unit name="N.s/m">
       <BaseUnit kg="1" s="-1"/>
+    </Unit>
+    <Unit name="m3/(s Pa)">
+      <BaseUnit kg="-1" m="4" s="1"/>
+      <DisplayUnit name="dm3/(s bar)" factor="100000000"/>
     </Unit>
   </UnitDefinitions>
   <LogCategories>
@@ -202,6 +206,12 @@
     <ScalarVariable name="actuator.dA_eff_dy" valueReference="401" description="Change of the piston area with extension: A_eff(y) = A_eff + dA_eff_dy y (0: the paper&apos;s constant area)" causality="parameter" variability="fixed">
       <Real unit="m2/m" displayUnit="mm2/mm" start="0"/>
     </ScalarVariable>
+    <ScalarVariable name="actuator.C_tube" valueReference="402" description="Sonic conductance of the tube between the P1 sensor and the active chamber; F_a uses the chamber pressure P1 - dP of that flow (0: sensor on the chamber, no drop)" causality="parameter" variability="tunable">
+      <Real unit="m3/(s Pa)" displayUnit="dm3/(s bar)" min="0" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="actuator.tau_line" valueReference="403" description="Time constant of the line to the P1 sensor (its transit time l/c); F_a uses P1 + tau_line dP1/dt (0: no line)" causality="parameter" variability="tunable">
+      <Real unit="s" displayUnit="ms" min="0" start="0"/>
+    </ScalarVariable>
     <ScalarVariable name="linkage.L" valueReference="500" description="|AB|, slider-to-crank link" causality="parameter" variability="fixed">
       <Real unit="m" displayUnit="mm" min="0" start="0.03"/>
     </ScalarVariable>
@@ -312,6 +322,9 @@
     </ScalarVariable>
     <ScalarVariable name="detect.loss_depth" valueReference="708" description="Contact loss also needs F_e to fall this fraction below its level before the drop (a lost object takes all of the force; valve and ringing dips take less)" causality="parameter" variability="tunable">
       <Real min="0" max="1" start="0.2"/>
+    </ScalarVariable>
+    <ScalarVariable name="detect.loss_travel" valueReference="709" description="Contact loss also needs the fingertip to have closed this far since the fall began (a lost object no longer stops the fingers; a dip of the estimate moves them less)" causality="parameter" variability="tunable">
+      <Real unit="m" displayUnit="mm" min="0" start="0.0005"/>
     </ScalarVariable>
     <ScalarVariable name="passive.leak_threshold" valueReference="800" description="Displacement disagreement |y1 - y2| that counts towards a leak" causality="parameter" variability="tunable">
       <Real unit="m" displayUnit="mm" min="0" start="0.001"/>

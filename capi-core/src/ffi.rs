@@ -50,7 +50,7 @@ pub const MECH_SPRING_ANALYTIC: i32 = 1;
 pub const MECH_SPRING_ODD_POLYNOMIAL: i32 = 2;
 
 /// Words (8 bytes each) of mech_estimator_storage: room for either estimator with headroom.
-pub const MECH_ESTIMATOR_STORAGE_WORDS: usize = 256;
+pub const MECH_ESTIMATOR_STORAGE_WORDS: usize = 272;
 
 /// Static storage for one estimator (f64 or f32), so that a controller can
 /// write `static mech_estimator_storage est;` and call

@@ -34,7 +34,7 @@
 /**
  * Words (8 bytes each) of mech_estimator_storage: room for either estimator with headroom.
  */
-#define MECH_ESTIMATOR_STORAGE_WORDS 256
+#define MECH_ESTIMATOR_STORAGE_WORDS 272
 
 /**
  * Status returned by every `mech_*` function that can fail (as `int`).
@@ -171,6 +171,14 @@ typedef struct mech_actuator_params {
    * Change of the piston area with extension: A_eff(y) = A_eff + dA_eff_dy y (0: the paper's constant area), m2/m.
    */
   double dA_eff_dy;
+  /**
+   * Sonic conductance of the tube between the P1 sensor and the active chamber; F_a uses the chamber pressure P1 - dP of that flow (0: sensor on the chamber, no drop), m3/(s Pa).
+   */
+  double C_tube;
+  /**
+   * Time constant of the line to the P1 sensor (its transit time l/c); F_a uses P1 + tau_line dP1/dt (0: no line), s.
+   */
+  double tau_line;
 } mech_actuator_params;
 
 /**
@@ -337,6 +345,10 @@ typedef struct mech_detect_params {
    * Contact loss also needs F_e to fall this fraction below its level before the drop (a lost object takes all of the force; valve and ringing dips take less).
    */
   double loss_depth;
+  /**
+   * Contact loss also needs the fingertip to have closed this far since the fall began (a lost object no longer stops the fingers; a dip of the estimate moves them less), m.
+   */
+  double loss_travel;
 } mech_detect_params;
 
 /**

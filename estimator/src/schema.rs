@@ -203,6 +203,25 @@ macro_rules! for_each_param {
                 dA_eff_dy: Real = 0.0;
                     401, Fixed, "m2/m", "mm2/mm", [finite], "Eq. 25",
                     "Change of the piston area with extension: A_eff(y) = A_eff + dA_eff_dy y (0: the paper's constant area)";
+                /// ISO 6358; 1e-8 m³/(s Pa) is 1 dm³/(s bar). Why: with the sensor on the
+                /// valve manifold, the flow of an inflation puts the manifold kilopascals
+                /// above the chamber, and F_a (Eq. 25) from the manifold's reading is then
+                /// read by the observer as a contact ([`crate::tube`]). With C set, F_a uses
+                /// the chamber pressure P1 − ΔP of the flow the chamber shows (T1–T2
+                /// there). 0, the default, is the paper's sensor on the chamber: no
+                /// correction. The catalogue values of a tube and its push-in fittings are
+                /// the number to enter.
+                C_tube: Real = 0.0;
+                    402, Tunable, "m3/(s Pa)", "dm3/(s bar)", [non_negative], "Eq. 25",
+                    "Sonic conductance of the tube between the P1 sensor and the active chamber; F_a uses the chamber pressure P1 - dP of that flow (0: sensor on the chamber, no drop)";
+                /// About the line's acoustic transit time ℓ/c (1.5 ms for 0.5 m). Why: the
+                /// reading lags the pressure by τ, P1 ≈ P(t − τ) ≈ P − τ Ṗ, so while the
+                /// chamber fills at 1 kPa/ms it reads 1.5 kPa low, the same order as the
+                /// tube's drop of the opposite sign; F_a uses P1 + τ Ṗ1 − ΔP
+                /// ([`crate::tube`]). 0, the default, is no line.
+                tau_line: Real = 0.0;
+                    403, Tunable, "s", "ms", [non_negative], "Eq. 25",
+                    "Time constant of the line to the P1 sensor (its transit time l/c); F_a uses P1 + tau_line dP1/dt (0: no line)";
             }
             /// Geometry and mass properties of one side of the linkage (paper Table 2), SI units.
             ///
@@ -386,6 +405,18 @@ macro_rules! for_each_param {
                 loss_depth: Real = 0.2;
                     708, Tunable, "", "", [non_negative, below(1.0, "must be below 1 (a fraction of the force before the drop)")], "Fig. 18",
                     "Contact loss also needs F_e to fall this fraction below its level before the drop (a lost object takes all of the force; valve and ringing dips take less)";
+                /// Default 0.5 mm. Why: a lost object no longer stops the fingers, so the
+                /// actuator, which held them against it, closes them at once: on the plant
+                /// the tip moves in by 0.5 mm within 6–8 ms of a loss (the slider
+                /// accelerates at about 10 m/s², and x_f moves some 2.8 mm per mm of y). A
+                /// dip of the estimate does not move the fingers that way. The one seen on
+                /// held grasps, two samples deep after an ADC step of P2, moved the tip by
+                /// 0.17–0.19 mm, and a ringing dip on the spring moved it outwards. 0.5 mm
+                /// is 8 times the fingertip's noise (σ_ŷ = 21 µm, times 2.8). 0 switches
+                /// the check off.
+                loss_travel: Real = 0.5e-3;
+                    709, Tunable, "m", "mm", [non_negative], "Fig. 18",
+                    "Contact loss also needs the fingertip to have closed this far since the fall began (a lost object no longer stops the fingers; a dip of the estimate moves them less)";
             }
             /// Passive-mode constants, SI units.
             ///

@@ -247,9 +247,10 @@ impl<T: Real> Estimator<T> {
             fresh = PeriodGains::new(prm, dt);
             &fresh
         };
-        let sample = Accepted {
+        let mut sample = Accepted {
             input,
             p1,
+            p1_chamber: p1,
             p2,
             dt,
             regular: self.state.skipped < c::<T>(observer::TAU_MEAN),
@@ -268,6 +269,7 @@ impl<T: Real> Estimator<T> {
         let (y2, dy2_dp2) = passive_chamber(s, prm, &sample);
         let y_meas = measured_displacement(s, prm, &sample, y2, dy2_dp2);
         let tracked = track_velocity(s, &sample, y_meas);
+        sample.p1_chamber = chamber_pressure(s, prm, &sample, &tracked);
         let kin = linkage_pose(&prm.linkage, &reach, &s.last, &tracked);
         let force = contact_force(s, prm, &sample, &kin, tracked.score);
         let x_f = kin.pose.x_f(&prm.linkage);
@@ -334,6 +336,10 @@ struct Accepted<'a, T> {
     input: &'a Input<T>,
     /// Active- and passive-chamber pressures, absolute and compensated, Pa.
     p1: T,
+    /// The active chamber's own pressure, P1 less the tube's drop
+    /// ([`crate::tube`]; P1 itself with `actuator.C_tube` = 0), Pa: what F_a
+    /// (Eq. 25) is taken from.
+    p1_chamber: T,
     p2: T,
     /// Time since the last processed sample, s (rejected samples included
     /// with the supervision on).
@@ -455,6 +461,32 @@ fn track_velocity<T: Real>(s: &mut EstimatorState<T>, a: &Accepted<T>, y_meas: T
     }
 }
 
+/// Stage 4b: the active chamber's pressure behind the tube from the P1
+/// sensor ([`crate::tube`], T1–T2), from the flow that ŷ, ẏ and Ṗ1 show,
+/// and the sensor line's lag τ Ṗ1. With `actuator.C_tube` and
+/// `actuator.tau_line` both 0 (the sensor on the chamber) it is P1.
+#[inline(always)]
+fn chamber_pressure<T: Real>(s: &mut EstimatorState<T>, prm: &Params<T>, a: &Accepted<T>, t: &Tracked<T>) -> T {
+    let (c_tube, tau_line) = (prm.actuator.C_tube, prm.actuator.tau_line);
+    if c_tube <= T::zero() && tau_line <= T::zero() {
+        return a.p1;
+    }
+    let tube = crate::tube::Tube {
+        conductance: c_tube,
+        area: crate::tube::chamber_area(prm.bellows.d, prm.bellows.D0),
+        s1: prm.calib.S1,
+    };
+    let flow = match (a.input.valve_inflate, a.input.valve_exhaust) {
+        (true, false) => crate::tube::Flow::Inflating,
+        (false, true) => crate::tube::Flow::Exhausting,
+        // Both open vents the supply through the manifold: no sign to trust.
+        _ => crate::tube::Flow::Closed,
+    };
+    let drop = s.tube.drop(a.p1, t.y, t.v, a.dt, flow, &tube);
+    // The line's lag, P1 ≈ P − τ Ṗ (Actuator::tau_line), then the drop (T2).
+    a.p1 + tau_line * s.tube.rate - drop
+}
+
 /// Stage 5: θ from the inverse of A7 and θ̇ = ẏ / (∂y/∂θ) (A11). Beyond the
 /// reach the linkage is at a stop: y is clamped, the velocities are 0 and
 /// the sample is flagged. The pose carries θ's trigonometry for the rest.
@@ -509,7 +541,7 @@ fn contact_force<T: Real>(
     // A_eff(y) at the estimated y (Actuator::dA_eff_dy); with the default
     // slope 0 this is A_eff exactly (A_eff + 0 · y rounds to A_eff).
     let a_eff = prm.actuator.A_eff + prm.actuator.dA_eff_dy * y;
-    let f_a = a_eff * (a.p1 - a.p2);
+    let f_a = a_eff * (a.p1_chamber - a.p2);
     let spring = prm.spring();
     let beta = observer::beta_at(l, &spring, f_a, y, pose, k.theta_dot, a.input.gravity_dir);
     let momentum = pose.mass(l) * k.theta_dot;
@@ -577,6 +609,7 @@ fn detect_contact<T: Real>(
 ) {
     match s.contact.update_blended(
         f.F_e,
+        x_f,
         a.dt,
         a.gains.fdot,
         a.input.valve_exhaust,
@@ -645,6 +678,7 @@ mod tests {
         Accepted {
             input: i,
             p1: i.p1,
+            p1_chamber: i.p1,
             p2: i.p2,
             dt: i.dt,
             regular: true,

@@ -110,6 +110,17 @@ const N_S_PER_M: Unit = Unit {
     ..u("N.s/m", 1, 0, -1)
 };
 
+/// Unit of the tube's sonic conductance `actuator.C_tube` (ISO 6358,
+/// m³/(s Pa); valve and fitting catalogues give dm³/(s bar) = 1e-8 m³/(s Pa)).
+const M3_PER_S_PA: Unit = Unit {
+    display: &[DisplayUnit {
+        name: "dm3/(s bar)",
+        factor: 1e8,
+        offset: 0.0,
+    }],
+    ..u("m3/(s Pa)", -1, 4, 1)
+};
+
 const UNITS: &[Unit] = &[
     units::PA,
     units::M,
@@ -129,6 +140,7 @@ const UNITS: &[Unit] = &[
     PA_PER_S,
     M2_PER_M,
     N_S_PER_M,
+    M3_PER_S_PA,
 ];
 
 const DOCUMENTATION: &str = "\
