@@ -220,9 +220,16 @@ def finger_spread(r: Result) -> float:
 
 
 def false_contacts(r: Result, window: float = FALSE_CONTACT_WINDOW) -> int:
-    """Rising edges of the estimated ``contact`` with no true contact
-    anywhere within +-window of the edge."""
-    true_c = r["true_contact"].astype(bool)
+    """Rising edges of the estimated ``contact`` with nothing true touching
+    the fingers anywhere within +-window of the edge.
+
+    Touching is the plant's object contact (``true_contact``) or an external
+    force of at least DETECTABLE_FORCE on the fingers of any other origin:
+    ``contact`` is defined as F_e above ``detect.mu_cd`` (README, outputs),
+    and the plant's true finger forces include the hand's ``F_push``, which
+    ``true_contact`` leaves out. A hand forcing the fingers open with 3 N
+    (Fig. 17) is touch the estimator should report, not a false alarm."""
+    true_c = r["true_contact"].astype(bool) | (np.abs(mean_finger_force(r)) >= DETECTABLE_FORCE)
     # Cumulative count of true-contact samples: any true contact in [a, b)
     # is a difference of two entries.
     cum = np.concatenate([[0], np.cumsum(true_c)])

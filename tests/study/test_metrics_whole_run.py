@@ -61,6 +61,22 @@ def test_false_contacts_and_latencies():
     assert m["loss_latency"] == pytest.approx(0.951 - 0.9)
 
 
+def test_a_hand_pushing_the_fingers_is_touch_not_a_false_contact():
+    """The plant's true_contact is object contact only; a hand's push shows
+    in the true finger forces alone. A contact raised while the hand pushes
+    with 3 N is not false, one raised while it pushes below
+    DETECTABLE_FORCE is (the push alone is no touch the estimator must see)."""
+    r = run()
+    f, ec = r.signals["true_F_e"], r.signals["est.contact"]
+    f[200:400] = 3.0            # hand forcing the fingers open, no object
+    ec[220:380] = True
+    f[1000:1200] = 0.5          # a push too weak to be a contact
+    ec[1050:1100] = True
+    assert M.false_contacts(r) == 1
+    f[1000:1200] = -3.0         # squeezing shut is touch too
+    assert M.false_contacts(r) == 0
+
+
 def test_a_missed_event_is_infinite_latency():
     r = run()
     r.signals["true_contact"][100:200] = True
