@@ -9,6 +9,7 @@ ran what, nor in which order the tasks finished.
 """
 from __future__ import annotations
 
+import logging
 import sys
 import time
 from dataclasses import dataclass
@@ -52,8 +53,16 @@ def run_study(cfg: Config, units: int, workers: int = 2, scheduler: str | None =
     if scheduler:
         client = Client(scheduler, timeout="30s")
     else:
+        # The workers log at CRITICAL only. A unit that fails reaches this
+        # process as its task's exception and is written into its rows
+        # (failed_unit), and a worker that dies fails its task the same way,
+        # so the workers' own ERROR lines add nothing. What they did print,
+        # at the end of a 200-unit run on a loaded machine, was two
+        # "Failed to communicate with scheduler during heartbeat" tracebacks
+        # (CommClosedError): a heartbeat in flight while the cluster closed,
+        # after every result was in.
         cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
-                               dashboard_address=":0", silence_logs=40)
+                               dashboard_address=":0", silence_logs=logging.CRITICAL)
         client = Client(cluster)
     try:
         n_workers = len(client.scheduler_info(n_workers=-1)["workers"]) if scheduler else workers
