@@ -20,6 +20,7 @@ from typing import Callable
 
 import numpy as np
 from fmpy import extract, read_model_description
+from fmpy.fmi1 import FMICallException
 from fmpy.fmi2 import FMU2Slave
 
 ROOT = pathlib.Path(__file__).resolve().parents[2]
@@ -89,17 +90,27 @@ class Fmu:
 
     def set(self, values: dict):
         for name, value in values.items():
-            v = self.vars.get(name)
-            if v is None:
-                raise KeyError(f"{self.path.name} has no variable '{name}'")
-            if v.type == "Real":
-                self.slave.setReal([v.valueReference], [float(value)])
-            elif v.type in ("Integer", "Enumeration"):
-                self.slave.setInteger([v.valueReference], [int(value)])
-            elif v.type == "Boolean":
-                self.slave.setBoolean([v.valueReference], [bool(value)])
-            else:
-                self.slave.setString([v.valueReference], [str(value).encode()])
+            try:
+                self._set_one(name, value)
+            except FMICallException as e:
+                # fmpy's message gives the call and the status only; the
+                # FMU logs why, but to its logger, which may be another
+                # process's stdout (a study worker's).
+                raise ValueError(f"{self.path.name} refused {name} = {value!r} ({e})") from None
+
+    def _set_one(self, name: str, value):
+        v = self.vars.get(name)
+        if v is None:
+            raise KeyError(f"{self.path.name} has no variable '{name}'")
+        if v.type == "Real":
+            self.slave.setReal([v.valueReference], [float(value)])
+        elif v.type in ("Integer", "Enumeration"):
+            self.slave.setInteger([v.valueReference], [int(value)])
+        elif v.type == "Boolean":
+            self.slave.setBoolean([v.valueReference], [bool(value)])
+        else:
+            self.slave.setString([v.valueReference], [str(value).encode()])
+
 
     def get(self, names: list[str]) -> dict:
         out = {}

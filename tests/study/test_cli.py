@@ -48,3 +48,18 @@ def test_a_failed_run_exits_1_with_the_reason(tmp_path):
     out = study_cmd("--units", "1", "--scheduler", "tcp://127.0.0.1:9", "--out", str(tmp_path), timeout=120)
     assert out.returncode == 1, out.stderr
     assert "study:" in out.stderr and "127.0.0.1:9" in out.stderr
+
+
+def test_a_unit_that_fails_on_a_worker_is_reported_and_the_rest_is_written(tmp_path):
+    # A value the FMU refuses fails the unit inside a LocalCluster worker:
+    # the parameter and its value reach the user's terminal though the
+    # workers log only at CRITICAL (the FMU's own reason, "below its minimum",
+    # goes to the worker's stdout), the table is still written, the exit
+    # status is 1, and no Python traceback is printed.
+    out = study_cmd("--units", "1", "--scenario", "free_movement", "--set", "gas.S1=-5", "--no-plots",
+                    "--out", str(tmp_path), timeout=300)
+    assert out.returncode == 1, out.stderr
+    assert "study: unit 0 failed:" in out.stderr and "refused gas.S1 = -5.0" in out.stderr
+    assert "Traceback" not in out.stderr, out.stderr
+    rows = (tmp_path / "results.csv").read_text()
+    assert "refused gas.S1 = -5.0" in rows
