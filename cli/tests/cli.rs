@@ -14,11 +14,28 @@ fn run(args: &[&str], cwd: &Path) -> (i32, String, String) {
     )
 }
 
-fn tmp(name: &str) -> PathBuf {
+/// A fresh folder for one test, removed when the test ends (pass or fail):
+/// each run used to leave seven folders in the system's temp dir.
+struct Scratch(PathBuf);
+
+impl std::ops::Deref for Scratch {
+    type Target = Path;
+    fn deref(&self) -> &Path {
+        &self.0
+    }
+}
+
+impl Drop for Scratch {
+    fn drop(&mut self) {
+        let _ = std::fs::remove_dir_all(&self.0);
+    }
+}
+
+fn tmp(name: &str) -> Scratch {
     let p = std::env::temp_dir().join(format!("mechano-clitest-{}-{name}", std::process::id()));
     let _ = std::fs::remove_dir_all(&p);
     std::fs::create_dir_all(&p).unwrap();
-    p
+    Scratch(p)
 }
 
 /// Every option of `mechano calibrate`, with a word its help must contain
