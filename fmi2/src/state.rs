@@ -159,6 +159,11 @@ functions!(
 /// Stricter than the Reference FMUs where the specification allows it: the
 /// per-variable rules of §4.2.4 (which variables may be set in which state)
 /// are enforced separately in `variables::settable`.
+// Inline: called on every call of every shim with a constant function, so
+// once inlined the whole match folds to one constant mask. Not inlined (a
+// non-generic function of another crate), it was a call through the GOT on
+// each fmi2DoStep.
+#[inline]
 pub const fn allowed(f: Function) -> u16 {
     match f {
         Function::SetDebugLogging => ALIVE | StepInProgress.bit(),

@@ -185,6 +185,11 @@ functions!(
 ///
 /// The per-variable rules (which variable may be set in which state) are
 /// checked separately, by `fmi2::Variable::settable`.
+// Inline: called on every call of every shim with a constant function, so
+// once inlined the whole match folds to one constant mask. Not inlined (a
+// non-generic function of another crate), it was a call through the GOT on
+// each fmi3DoStep.
+#[inline]
 pub const fn allowed(f: Function) -> u16 {
     match f {
         Function::SetDebugLogging => ALIVE,

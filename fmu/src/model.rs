@@ -209,6 +209,23 @@ impl Mechanoreception {
     }
 }
 
+/// The one warning for a gauge reading fed to absolute inputs, once an
+/// input is below [`IMPLAUSIBLE_ABSOLUTE_PA`]. A gauge reading lies between
+/// -p_atm (vacuum) and a few hundred kPa; only one below 20 kPa gives it
+/// away. NaN, infinities and readings below -p_atm are bad samples
+/// (sensor_fault), not a wrong setting, and get no hint.
+#[cold]
+#[inline(never)]
+fn check_gauge(input: &Input<f64>, p_atm: f64, warned: &mut bool, log: &Log) {
+    let low = [("P1", input.p1), ("P2", input.p2)]
+        .into_iter()
+        .find(|(_, p)| p.is_finite() && *p >= -p_atm && *p < IMPLAUSIBLE_ABSOLUTE_PA);
+    if let Some((name, p)) = low {
+        *warned = true;
+        warn_gauge_as_absolute(log, name, p);
+    }
+}
+
 /// What running on the built-in constants means, for the warning.
 const UNCALIBRATED: &str = "the estimator runs on the built-in constants of the paper's gripper \
 (S = 58.658 mm, k_a = 2.3167 N/mm, A_eff = pi d^2/4, tau_th = 1 s). On any other gripper y is then off \
@@ -335,19 +352,13 @@ impl Model for Mechanoreception {
             )));
         }
         self.input.dt = clock.dt;
-        if !self.params.gauge_inputs && !self.warned_gauge {
-            // A gauge reading lies between -p_atm (vacuum) and a few hundred
-            // kPa; only one below 20 kPa gives it away. NaN, infinities and
-            // readings below -p_atm are bad samples (sensor_fault), not a
-            // wrong setting, and get no hint.
-            let p_atm = self.params.p_atm;
-            let low = [("P1", self.input.p1), ("P2", self.input.p2)]
-                .into_iter()
-                .find(|(_, p)| p.is_finite() && *p >= -p_atm && *p < IMPLAUSIBLE_ABSOLUTE_PA);
-            if let Some((name, p)) = low {
-                self.warned_gauge = true;
-                warn_gauge_as_absolute(log, name, p);
-            }
+        // Two comparisons on every step (NaN fails them): only a reading
+        // below the limit needs the closer look, which is cold.
+        if (self.input.p1 < IMPLAUSIBLE_ABSOLUTE_PA || self.input.p2 < IMPLAUSIBLE_ABSOLUTE_PA)
+            && !self.params.gauge_inputs
+            && !self.warned_gauge
+        {
+            check_gauge(&self.input, self.params.p_atm, &mut self.warned_gauge, log);
         }
         // The inputs are held over the step: one new reading, checked once
         // against the time since the previous one (the supervision's clock).
