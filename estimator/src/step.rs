@@ -30,6 +30,7 @@ use crate::observer::{self, AdaptiveGains};
 use crate::params::Params;
 use crate::passive::PassiveSample;
 use crate::state::{EstimatorState, Input, Output};
+use crate::tube::Tube;
 use crate::validation::{validate, validate_state};
 use crate::{c, Real};
 use serde::{Deserialize, Serialize};
@@ -62,6 +63,10 @@ pub struct Estimator<T> {
     angles: FixedAngles<T>,
     /// The gains of a sample at the nominal period `observer.dt`.
     nominal: PeriodGains<T>,
+    /// The tube's constants (T1–T2): parameters only, so built here and not
+    /// per sample (Eq. 19's cross-section costs a division). A parameter
+    /// change goes through [`Estimator::new`], which builds them again.
+    tube: Tube<T>,
 }
 
 /// What a sample period fixes: the filter gains, the observer's 1 − γ and the
@@ -123,6 +128,7 @@ impl<T: Real> Estimator<T> {
         Ok(Estimator {
             angles: l.fixed_angles(),
             nominal: PeriodGains::new(&params, params.observer.dt),
+            tube: Tube::of(&params),
             params,
             state: initial,
             initial,
@@ -269,7 +275,7 @@ impl<T: Real> Estimator<T> {
         let (y2, dy2_dp2) = passive_chamber(s, prm, &sample);
         let y_meas = measured_displacement(s, prm, &sample, y2, dy2_dp2);
         let tracked = track_velocity(s, &sample, y_meas);
-        sample.p1_chamber = chamber_pressure(s, prm, &sample, &tracked);
+        sample.p1_chamber = chamber_pressure(s, prm, &self.tube, &sample, &tracked);
         let kin = linkage_pose(&prm.linkage, &reach, &s.last, &tracked);
         let force = contact_force(s, prm, &sample, &kin, tracked.score);
         let x_f = kin.pose.x_f(&prm.linkage);
@@ -466,23 +472,24 @@ fn track_velocity<T: Real>(s: &mut EstimatorState<T>, a: &Accepted<T>, y_meas: T
 /// and the sensor line's lag τ Ṗ1. With `actuator.C_tube` and
 /// `actuator.tau_line` both 0 (the sensor on the chamber) it is P1.
 #[inline(always)]
-fn chamber_pressure<T: Real>(s: &mut EstimatorState<T>, prm: &Params<T>, a: &Accepted<T>, t: &Tracked<T>) -> T {
+fn chamber_pressure<T: Real>(
+    s: &mut EstimatorState<T>,
+    prm: &Params<T>,
+    tube: &Tube<T>,
+    a: &Accepted<T>,
+    t: &Tracked<T>,
+) -> T {
     let (c_tube, tau_line) = (prm.actuator.C_tube, prm.actuator.tau_line);
     if c_tube <= T::zero() && tau_line <= T::zero() {
         return a.p1;
     }
-    let tube = crate::tube::Tube {
-        conductance: c_tube,
-        area: crate::tube::chamber_area(prm.bellows.d, prm.bellows.D0),
-        s1: prm.calib.S1,
-    };
     let flow = match (a.input.valve_inflate, a.input.valve_exhaust) {
         (true, false) => crate::tube::Flow::Inflating,
         (false, true) => crate::tube::Flow::Exhausting,
         // Both open vents the supply through the manifold: no sign to trust.
         _ => crate::tube::Flow::Closed,
     };
-    let drop = s.tube.drop(a.p1, t.y, t.v, a.dt, flow, &tube);
+    let drop = s.tube.drop(a.p1, t.y, t.v, a.dt, flow, tube);
     // The line's lag, P1 ≈ P − τ Ṗ (Actuator::tau_line), then the drop (T2).
     a.p1 + tau_line * s.tube.rate - drop
 }

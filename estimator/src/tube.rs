@@ -42,6 +42,7 @@
 //! chamber's own compression, which (T1) makes nearly 0, and ΔP ∝ Q² is
 //! negligible. `actuator.C_tube` = 0 (the default, the paper's sensor on
 //! the chamber) switches the correction off.
+use crate::params::Params;
 use crate::{c, Real};
 use serde::{Deserialize, Serialize};
 
@@ -95,8 +96,9 @@ pub struct TubeState<T> {
     pub drop: T,
 }
 
-/// The tube and chamber constants (T1–T2) the drop needs.
-#[derive(Clone, Copy, Debug, PartialEq)]
+/// The tube and chamber constants (T1–T2) the drop needs: parameters only,
+/// so the estimator builds them once ([`Tube::of`]), not per sample.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Tube<T> {
     /// Sonic conductance C of the tube and fittings, m³/(s Pa) (> 0).
     pub conductance: T,
@@ -104,6 +106,18 @@ pub struct Tube<T> {
     pub area: T,
     /// Effective length S1 of the active chamber, m.
     pub s1: T,
+}
+
+impl<T: Real> Tube<T> {
+    /// The constants of `p`: `actuator.C_tube`, Eq. 19's cross-section A of
+    /// `bellows.d` and `bellows.D0`, and `calib.S1`.
+    pub fn of(p: &Params<T>) -> Self {
+        Tube {
+            conductance: p.actuator.C_tube,
+            area: chamber_area(p.bellows.d, p.bellows.D0),
+            s1: p.calib.S1,
+        }
+    }
 }
 
 impl<T: Real> TubeState<T> {

@@ -268,6 +268,52 @@ fn tunable_parameters_rebuild_the_estimator_and_keep_its_state() {
     );
 }
 
+/// `actuator.C_tube` changed while stepping takes effect at the next step:
+/// from then on the FMU steps as an estimator built with the new value that
+/// carries the state over, and not as one that kept the old value. The
+/// tube's constants are built with the estimator (not per sample), so a
+/// copy left over from the old value would show here.
+#[test]
+fn a_tube_conductance_set_while_stepping_takes_effect() {
+    let (c_old, c_new) = (1e-8, 3e-9);
+    let built_with = |c: f64| {
+        let mut p = Params::<f64>::default();
+        p.actuator.C_tube = c;
+        Estimator::new(p).unwrap()
+    };
+    let f = Fmu::new();
+    f.ok(f.set_real(vr("actuator.C_tube"), c_old));
+    f.init();
+    let mut old = built_with(c_old);
+    let mut t = 0.0;
+    let mut step = |f: &Fmu, j: usize| {
+        // Inflating with P1 moving: the tube's drop is not zero.
+        let i = comm_input(j);
+        f.inputs(i.p1, i.p2, i.valve_inflate, i.valve_exhaust, i.gravity_dir);
+        f.ok(f.step(t, 1e-3));
+        t += 1e-3;
+        i
+    };
+    for j in 0..300 {
+        let i = step(&f, j);
+        old.step(&i);
+    }
+    assert_eq!(f.outputs(), bits(&old.output()));
+    f.ok(f.set_real(vr("actuator.C_tube"), c_new));
+    assert_eq!(f.model().est.as_ref().unwrap().params().actuator.C_tube, c_new);
+    let mut new = built_with(c_new);
+    new.set_state(*old.state()).unwrap();
+    let (mut o_new, mut o_old) = (new.output(), old.output());
+    for j in 300..600 {
+        let i = step(&f, j);
+        o_new = new.step(&i);
+        o_old = old.step(&i);
+        assert_eq!(f.outputs(), bits(&o_new), "step {j}");
+    }
+    // The two conductances give different forces, so the comparison has teeth.
+    assert_ne!(o_new.F_e.to_bits(), o_old.F_e.to_bits());
+}
+
 #[test]
 fn fixed_parameters_and_outputs_cannot_be_set_while_stepping() {
     let f = Fmu::ready();
