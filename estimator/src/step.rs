@@ -225,17 +225,31 @@ impl<T: Real> Estimator<T> {
     /// [`Estimator::step`] with readings already checked by
     /// [`Estimator::check_readings`] (absolute, compensated; `None` rejects the
     /// sample); the pressures in `input` are not read again.
+    #[inline]
     pub fn step_checked(&mut self, input: &Input<T>, readings: Option<(T, T)>) -> Output<T> {
         if !Self::timing_ok(input) {
             return self.rejected();
         }
-        let supervised = self.params.faults.any();
         let Some((p1, p2)) = readings else {
-            if supervised {
+            if self.params.faults.any() {
                 self.state.skipped += input.dt;
             }
             return self.rejected();
         };
+        self.step_accepted(input, p1, p2)
+    }
+
+    /// The step of an accepted sample. Out of line, so that `fmi2DoStep` and
+    /// `fmi3DoStep` share one copy, and with the pressures as two scalar
+    /// arguments: the caller's `Option<(T, T)>` from
+    /// [`Estimator::check_readings`] is written with two 8-byte stores, and
+    /// a callee that read the pair back with one 16-byte load stalled on the
+    /// store forwarding every call, until the previous step had retired
+    /// (docs/architecture.md, "What an fmi2DoStep costs": 1.76 against
+    /// 1.54 times the held step).
+    #[inline(never)]
+    fn step_accepted(&mut self, input: &Input<T>, p1: T, p2: T) -> Output<T> {
+        let supervised = self.params.faults.any();
         let dt = if supervised {
             input.dt + self.state.skipped
         } else {
