@@ -21,6 +21,7 @@ FIGURES = (
     ("F_max", "F_e error max", "N", 1.0),
     ("F_p99", "F_e error p99", "N", 1.0),
     ("false_contacts_per_h", "false contacts", "1/h", 1.0),
+    ("false_losses_per_h", "false contact losses", "1/h", 1.0),
     ("onset_latency", "contact onset latency", "ms", 1e3),
     ("loss_latency", "contact-loss latency", "ms", 1e3),
     ("stiffness_rel", "stiffness error", "%", 100.0),
@@ -69,8 +70,8 @@ def population(values) -> dict:
 
 def per_unit(rows: list) -> dict:
     """Each calibrated unit's figures over the whole suite: the worst of
-    every scenario, false contacts per hour over all the runs together,
-    sensor faults summed."""
+    every scenario, false contacts and false contact losses per hour over
+    all the runs together, sensor faults summed."""
     by_unit: dict = {}
     for r in rows:
         if r.get("calibration") != "ok":
@@ -83,7 +84,8 @@ def per_unit(rows: list) -> dict:
             vals = [float(r[col]) for r in rs if r.get(col) not in (None, "") and not math.isnan(float(r[col]))]
             d[col] = max(vals) if vals else float("nan")
         dur = sum(float(r["duration"]) for r in rs)
-        d["false_contacts_per_h"] = sum(float(r["false_contacts"]) for r in rs) * 3600.0 / dur
+        for n in ("false_contacts", "false_losses"):
+            d[f"{n}_per_h"] = sum(float(r[n]) for r in rs if r.get(n) not in (None, "")) * 3600.0 / dur
         d["sensor_faults"] = sum(float(r["sensor_faults"]) for r in rs)
         out[u] = d
     return out
@@ -110,7 +112,8 @@ def markdown(res, cfg, nominal: dict, worst: tuple | None, timing: dict) -> str:
              "(no settle windows) against GripperPlant's ground truth. Master: "
              f"{cfg.master}; {res.workers} worker(s); {res.wall:.1f} s wall.", "",
              "## Population, over the whole scenario suite", "",
-             "Per unit the worst figure of any scenario (false contacts: per hour over all runs; "
+             "Per unit the worst figure of any scenario (false contacts and false contact losses: per hour "
+             "over all runs; "
              "sensor faults: summed). Median, 95th percentile (nearest rank) and worst over the "
              "calibrated units.", "",
              "| figure | median | p95 | worst | worst unit |", "|---|---|---|---|---|"]
@@ -121,6 +124,13 @@ def markdown(res, cfg, nominal: dict, worst: tuple | None, timing: dict) -> str:
         wu = max(finite, key=lambda u: finite[u]) if finite else "—"
         lines.append(f"| {label} [{unit}] | {_fmt(p['median'], scale)} | {_fmt(p['p95'], scale)} | "
                      f"{_fmt(p['worst'], scale)} | {wu} |")
+    ok = [r for r in rows if r.get("calibration") == "ok"]
+    hours = sum(float(r["duration"]) for r in ok) / 3600.0
+    if hours > 0:
+        pooled = {n: sum(float(r[n]) for r in ok if r.get(n) not in (None, "")) for n in ("false_contacts", "false_losses")}
+        lines += ["", f"Pooled over all {len(ok)} runs of the calibrated units ({hours:.2f} h): "
+                  f"{pooled['false_contacts']:.0f} false contacts ({pooled['false_contacts'] / hours:.3g} per hour), "
+                  f"{pooled['false_losses']:.0f} false contact losses ({pooled['false_losses'] / hours:.3g} per hour)."]
     lines += ["", f"Calibrations refused by `mechano calibrate`: {len(refused)} of {n_units}.", ""]
     for u in refused:
         lines.append(f"- unit {u.index}: {u.calibration}")
@@ -143,6 +153,19 @@ def markdown(res, cfg, nominal: dict, worst: tuple | None, timing: dict) -> str:
         for col, _, _, scale in FIGURES[:6]:
             p = population(float(r[col]) for r in rows if r["scenario"] == scen and r.get("calibration") == "ok")
             cells.append(f"{_fmt(p['median'], scale)} / {_fmt(p['p95'], scale)} / {_fmt(p['worst'], scale)}")
+        lines.append(f"| {scen} | " + " | ".join(cells) + " |")
+    lines += ["", "The contact flags by scenario: false events per run (median / p95 / worst over units) and "
+              "their sum over all units.", "",
+              "| scenario | false contacts per run | all units | false contact losses per run | all units |",
+              "|---|---|---|---|---|"]
+    for scen in dict.fromkeys(r["scenario"] for r in rows):
+        cells = []
+        for col in ("false_contacts", "false_losses"):
+            xs = [float(r[col]) for r in rows if r["scenario"] == scen and r.get("calibration") == "ok"
+                  and r.get(col) not in (None, "")]
+            p = population(xs)
+            cells.append(f"{_fmt(p['median'], 1.0)} / {_fmt(p['p95'], 1.0)} / {_fmt(p['worst'], 1.0)} | "
+                         f"{_fmt(float(sum(xs)), 1.0) if xs else '—'}")
         lines.append(f"| {scen} | " + " | ".join(cells) + " |")
     if worst:
         idx, params, why = worst

@@ -129,6 +129,7 @@ def transients_section(results: dict) -> list[str]:
         c = M.contact_events(cl[1])
         lines.append(f"| false contact events in the contact-loss scenario | {c['false_contacts']} "
                      f"({c['at_stop_episodes']} stop episodes) | 0 |")
+        lines.append(f"| false contact losses in the contact-loss scenario | {M.false_losses(r)} | 0 |")
         lines.append(f"| contact-loss latency, worst of {len(cl[2]['latencies'])} | "
                      f"{fmt(max(cl[2]['latencies']), 'ms', 1e3, 0)} | ≤ {T['loss_latency'] * 1e3:.0f} ms |")
     if lat:
@@ -136,6 +137,12 @@ def transients_section(results: dict) -> list[str]:
                      f"{fmt(max(lat), 'ms', 1e3, 0)} (median {fmt(float(np.median(lat)), 'ms', 1e3, 0)}) | "
                      f"≤ {T['onset_latency'] * 1e3:.0f} ms |")
     lines.append(f"| false contacts, all {len(runs)} runs | {sum(v['false_contacts'] for v in ev.values())} | |")
+    # Losses over every scenario, not only those with an object: a hand's
+    # push (Fig. 17) raises contact, and its ringing could latch a loss.
+    fl = {n: M.false_losses(v[1]) for n, v in results.items()}
+    where = ", ".join(f"{n} {k}" for n, k in fl.items() if k)
+    lines.append(f"| false contact losses, all {len(fl)} scenarios | {sum(fl.values())}"
+                 f"{f' ({where})' if where else ''} | 0 |")
     lines.append(f"| coverage of ±2 F_e_sigma | {fmt(cov * 100, '%', 1, 1)} | {T['coverage'][0] * 100:.0f}–"
                  f"{T['coverage'][1] * 100:.0f} % |")
     fm = results.get("free_movement")

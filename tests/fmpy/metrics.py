@@ -281,6 +281,42 @@ def loss_latencies(r: Result, loss_times, limit: float = LATENCY_LIMIT) -> list[
     return out
 
 
+#: A rising edge of ``contact_lost`` with no true touch ending within this
+#: time on either side is a false contact loss. Twice the loss-latency target
+#: (TRANSIENT_TARGETS["loss_latency"], 10 ms): a loss reported up to the
+#: target after the touch ended is on time, and one reported up to the target
+#: again later is still the answer to that loss (late, which the loss latency
+#: scores against its target), not a loss of its own. Before the true end, the
+#: same margin admits an estimate whose fall is detected while the true force
+#: is still on its way below DETECTABLE_FORCE (an object sliding out). It is
+#: also FALSE_CONTACT_WINDOW, so both flags are judged alike.
+FALSE_LOSS_WINDOW = 2.0 * TRANSIENT_TARGETS["loss_latency"]
+
+
+def touch_ends(r: Result) -> np.ndarray:
+    """Indices where a true touch of the fingers ends: the plant's object
+    contact (``true_contact``) falling, or the mean finger force's magnitude
+    falling below DETECTABLE_FORCE (a hand letting go: its push is in the
+    true finger forces, not in ``true_contact``)."""
+    pushed = np.abs(mean_finger_force(r)) >= DETECTABLE_FORCE
+    return np.union1d(falling_edges(r["true_contact"]), falling_edges(pushed))
+
+
+def false_losses(r: Result, window: float = FALSE_LOSS_WINDOW) -> int:
+    """Rising edges of the estimated ``contact_lost`` at which no true touch
+    ended (:func:`touch_ends`) within +-window of the edge.
+
+    ``contact_lost`` tells a controller that the object it held is gone; one
+    raised while the object or a hand still presses the fingers (the ringing
+    after a push's onset) is a dropped object that was never dropped."""
+    ends = r.t[touch_ends(r)]
+    n = 0
+    for i in rising_edges(r["est.contact_lost"]):
+        if not np.any(np.abs(ends - r.t[i]) <= window + 1e-9):
+            n += 1
+    return n
+
+
 def _worst(xs) -> float:
     return float(max(xs)) if len(xs) else float("nan")
 
@@ -296,6 +332,7 @@ def whole_run(r: Result, loss_times=(), half_width: float | None = None) -> dict
       least DETECTABLE_FORCE, i.e. held (nan: never) [N] (issue 16's bias);
     - ``F_spread``: max difference of the two fingers' true forces [N];
     - ``false_contacts`` and ``false_contacts_per_h``;
+    - ``false_losses`` and ``false_losses_per_h`` (:func:`false_losses`);
     - ``onset_latency``: worst contact onset latency [s], from the true force
       reaching DETECTABLE_FORCE to the estimated contact (nan: no such
       contact; inf: one was missed);
@@ -310,6 +347,7 @@ def whole_run(r: Result, loss_times=(), half_width: float | None = None) -> dict
     ef = r["est.F_e"] - force
     held = force >= DETECTABLE_FORCE
     fc = false_contacts(r)
+    fl = false_losses(r)
     out = {
         "duration": dur,
         "y_max": float(ey.max()), "y_mean": float(ey.mean()),
@@ -319,6 +357,7 @@ def whole_run(r: Result, loss_times=(), half_width: float | None = None) -> dict
         "F_bias": float(ef[held].mean()) if held.any() else float("nan"),
         "F_spread": finger_spread(r),
         "false_contacts": fc, "false_contacts_per_h": fc * 3600.0 / dur,
+        "false_losses": fl, "false_losses_per_h": fl * 3600.0 / dur,
         "onset_latency": _worst(onset_latencies(r)),
         "loss_latency": _worst(loss_latencies(r, loss_times)),
         "stiffness_rel": float("nan"),

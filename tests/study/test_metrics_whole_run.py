@@ -99,3 +99,55 @@ def test_per_finger_forces_are_scored_against_their_mean():
     r.signals["est.F_e"][:] = 2.0
     m = M.whole_run(r)
     assert m["F_max"] == 0.0 and m["F_spread"] == 2.0
+
+
+def test_a_loss_after_a_true_release_is_not_false_one_during_a_held_push_is():
+    """contact_lost raised 8 ms after the object left (true_contact falls)
+    answers that loss; one raised 70 ms into a hand's held 3 N push, with
+    the push going on for another 900 ms, answers nothing: a false loss."""
+    r = run()
+    tc, f, lost = r.signals["true_contact"], r.signals["true_F_e"], r.signals["est.contact_lost"]
+    tc[100:500] = True
+    f[100:500] = 3.0
+    lost[508:520] = True          # 8 ms after the object left at index 500
+    f[1000:1900] = 3.0            # a hand pushes the fingers open, no object
+    lost[1070:1900] = True        # latched 70 ms into the push
+    m = M.whole_run(r, loss_times=[0.501])
+    assert M.false_losses(r) == 1
+    assert m["false_losses"] == 1
+    assert m["false_losses_per_h"] == pytest.approx(1 * 3600 / 2.0)
+    assert m["loss_latency"] == pytest.approx(0.008)
+    # The hand letting go is the end of a touch too: a loss raised 5 ms
+    # after it is not false.
+    lost[1070:1900] = False
+    lost[1905:1950] = True
+    assert M.false_losses(r) == 0
+    # A loss in a run where nothing ever touched is false.
+    r2 = run()
+    r2.signals["est.contact_lost"][300:] = True
+    assert M.false_losses(r2) == 1
+
+
+def test_the_false_loss_window_edge():
+    """The window is twice the 10 ms loss-latency target, on both sides of
+    the true end: a loss at exactly 20 ms before or after it is not false,
+    one a sample further away is."""
+    assert M.FALSE_LOSS_WINDOW == pytest.approx(2 * M.TRANSIENT_TARGETS["loss_latency"])
+    w = int(round(M.FALSE_LOSS_WINDOW / 1e-3))
+    for shift, false in ((w, 0), (w + 1, 1), (-w, 0), (-w - 1, 1)):
+        r = run()
+        r.signals["true_contact"][100:1000] = True
+        r.signals["true_F_e"][100:1000] = 3.0
+        r.signals["est.contact_lost"][1000 + shift:1000 + shift + 5] = True
+        assert M.false_losses(r) == false, shift
+    # Per-finger forces: the touch ends when their mean falls below
+    # DETECTABLE_FORCE, however the two differ.
+    r = run()
+    r.signals["true_F_left"] = np.zeros(2000)
+    r.signals["true_F_right"] = np.zeros(2000)
+    r.signals["true_F_left"][100:1000] = 3.0
+    r.signals["true_F_right"][100:1200] = 0.5   # the mean falls below 1 N at 1000
+    r.signals["est.contact_lost"][1010:1020] = True
+    assert M.false_losses(r) == 0
+    r.signals["true_F_right"][100:1200] = 2.5   # mean 1.25 N until 1200: the touch ends 190 ms after the edge
+    assert M.false_losses(r) == 1
