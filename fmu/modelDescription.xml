@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="Mechanoreception" guid="{71bd793b-202e-5b78-b655-a25cd7eac239}" description="Pressure-only proprioception and contact sensing for an antagonistic-bellows soft gripper" author="mechanoreception project" version="0.1.0" generationTool="mechanoreception-fmu 0.1.0 (Rust fmi2 layer)" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="Mechanoreception" guid="{bcbd6a12-1cf6-51ae-9d2d-1bafd4443832}" description="Pressure-only proprioception and contact sensing for an antagonistic-bellows soft gripper" author="mechanoreception project" version="0.1.0" generationTool="mechanoreception-fmu 0.1.0 (Rust fmi2 layer)" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="Mechanoreception" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="Pa">
@@ -325,6 +325,9 @@
     </ScalarVariable>
     <ScalarVariable name="detect.loss_travel" valueReference="709" description="Contact loss also needs the fingertip to have closed this far since the fall began (a lost object no longer stops the fingers; a dip of the estimate moves them less)" causality="parameter" variability="tunable">
       <Real unit="m" displayUnit="mm" min="0" start="0.0005"/>
+    </ScalarVariable>
+    <ScalarVariable name="detect.loss_hold_tau" valueReference="710" description="Contact loss also needs the fingertip closed past where the touch holds the fingers: that place follows the tip inward at once and outward through this lag (the ringing&apos;s swings move it little)" causality="parameter" variability="tunable">
+      <Real unit="s" displayUnit="ms" min="0" start="0.15"/>
     </ScalarVariable>
     <ScalarVariable name="passive.leak_threshold" valueReference="800" description="Displacement disagreement |y1 - y2| that counts towards a leak" causality="parameter" variability="tunable">
       <Real unit="m" displayUnit="mm" min="0" start="0.001"/>

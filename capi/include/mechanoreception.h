@@ -349,6 +349,10 @@ typedef struct mech_detect_params {
    * Contact loss also needs the fingertip to have closed this far since the fall began (a lost object no longer stops the fingers; a dip of the estimate moves them less), m.
    */
   double loss_travel;
+  /**
+   * Contact loss also needs the fingertip closed past where the touch holds the fingers: that place follows the tip inward at once and outward through this lag (the ringing's swings move it little), s.
+   */
+  double loss_hold_tau;
 } mech_detect_params;
 
 /**

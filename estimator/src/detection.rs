@@ -14,7 +14,45 @@
 //!   (`loss_depth`), a fall that began before the sample, and, where the
 //!   fingertip is known, the fingers closing by `loss_travel` since the fall
 //!   began: the kinematic sign of an object gone, which a dip of the
-//!   estimate lacks (see the fields).
+//!   estimate lacks (see the fields). Where the fingertip is known, the
+//!   fingers must also have closed past the place where the touch has held
+//!   them, x_h (below), and the end stop that ends a contact is the closing
+//!   one only.
+//! - Where the touch holds the fingers (Fig. 18): an object between the
+//!   fingers stops them at its surface, and closing them further compresses
+//!   it, which raises the force. A force that falls while the fingertip is
+//!   beyond every place the touch held it is therefore not an object's: the
+//!   object is gone. The ringing after an impact or after a hand's push
+//!   begins swings the fingers back and forth *within* that range, so the
+//!   falls of its estimate (the observer trails the ringing force by its
+//!   lag) do not meet the rule. x_h, the place the touch holds the
+//!   fingers, starts at the onset's x_f, follows the fingertip inward at
+//!   once (the deepest point reached) and outward only through a
+//!   first-order lag of `loss_hold_tau` (τ_h), slow against the ringing's
+//!   swings and fast against a hold, implicit Euler over the period T:
+//!
+//!   ```text
+//!   loss needs x_f < x_h;   then x_h ← x_f if x_f < x_h, else x_h + (x_f − x_h) T/(τ_h + T)   (D1)
+//!   ```
+//!
+//!   On the plant the ringing of a hand's 3 N push latched a loss 70–110 ms
+//!   after the push began in 20 of the 80 passive runs of a 40-unit study:
+//!   the push had swung the fingers open, the ringing closed them by
+//!   `loss_travel` while the estimate fell from its overshoot. They were
+//!   2.6 mm outside x_h then. A grasp's ringing stays outside the impact's
+//!   deepest point (unit 148 of the study: 0.8 mm outside it when its
+//!   estimate fell by a third, 75 ms after the onset, which latched a loss
+//!   and hid the real one). After a real loss the fingers close past the
+//!   hold at once: x_h has long settled there. A push that held the
+//!   fingers open ends as a loss too (the fingers close back past where it
+//!   held them), as the end of any touch with the exhaust closed.
+//! - End stops ([`crate::stop`]): reaching the closing stop (`stop.y_max`)
+//!   during a contact ends it, as a loss with the exhaust closed (the
+//!   fingers closed through the place where the object was), else as a
+//!   release. The opening stop (`stop.y_min`) is where a force opening the
+//!   fingers drives them: the touch that pushes them there is still on, so
+//!   the contact goes on under the rules above. Neither stop starts a
+//!   contact.
 //! - Object stiffness (Fig. 15–16): from the onset B_i, the ratio ΔF/Δx of
 //!   force change to compression. Here it is a recursive least-squares fit of
 //!   ΔF = k Δx + b over the whole contact phase. The intercept b absorbs the
@@ -32,6 +70,18 @@ use serde::{Deserialize, Serialize};
 /// [`crate::params`].
 pub use crate::params::DetectParams;
 
+
+/// Where the slider is, as the contact logic needs it ([`crate::stop`]).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum EndStop {
+    /// Off both stops.
+    Clear,
+    /// At (or bouncing on) the closing stop, `stop.y_max`: the fingers
+    /// closed as far as they go, through where any object would be.
+    Closing,
+    /// At the opening stop, `stop.y_min`: the fingers forced open.
+    Opening,
+}
 
 /// What changed at a sample.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -73,6 +123,10 @@ pub struct ContactDetector<T> {
     /// x_f where the present fall began, m: the reference of
     /// [`DetectParams::loss_travel`].
     pub x_before_drop: T,
+    /// x_h of (D1), m: the place where the touch holds the fingers (x_f
+    /// followed inward at once, outward through the lag
+    /// [`DetectParams::loss_hold_tau`]).
+    pub x_held: T,
 }
 
 /// |Ḟ_e| below which the filtered Ḟ_e is set to exactly 0, N/s: the smallest
@@ -113,15 +167,15 @@ impl<T: Real> ContactDetector<T> {
         p: &DetectParams<T>,
     ) -> ContactEvent {
         let blend = fdot_blend(dt, p.tau_fdot);
-        self.update_blended(f_e, T::zero() / T::zero(), dt, blend, exhaust_open, false, p)
+        self.update_blended(f_e, T::zero() / T::zero(), dt, blend, exhaust_open, EndStop::Clear, p)
     }
 
     /// [`ContactDetector::update`] with the Ḟ_e low-pass weight
     /// [`fdot_blend`]`(dt, p.tau_fdot)` already computed: a fixed sample period
-    /// needs the exponential only once. `at_stop`: the slider is at an end
-    /// stop ([`crate::stop`]): no onset; a contact ends (a loss with the
-    /// exhaust closed, else a release). `x_f`: the fingertip, m (NaN: not
-    /// known, no travel check).
+    /// needs the exponential only once. `stop`: the end stop the slider is
+    /// at ([`crate::stop`]): at either, no onset; at the closing one a
+    /// contact ends (a loss with the exhaust closed, else a release). `x_f`:
+    /// the fingertip, m (NaN: not known, no travel check and no (D1)).
     #[allow(clippy::too_many_arguments)]
     pub fn update_blended(
         &mut self,
@@ -130,9 +184,10 @@ impl<T: Real> ContactDetector<T> {
         dt: T,
         fdot_weight: T,
         exhaust_open: bool,
-        at_stop: bool,
+        stop: EndStop,
         p: &DetectParams<T>,
     ) -> ContactEvent {
+        let at_stop = stop != EndStop::Clear;
         if self.primed {
             let raw = (f_e - self.f_prev) / dt;
             self.f_dot += fdot_weight * (raw - self.f_dot);
@@ -147,7 +202,7 @@ impl<T: Real> ContactDetector<T> {
         let off = p.mu_cd - p.hysteresis;
 
         if self.contact {
-            if at_stop {
+            if stop == EndStop::Closing {
                 self.contact = false;
                 self.timer = T::zero();
                 if exhaust_open {
@@ -180,7 +235,20 @@ impl<T: Real> ContactDetector<T> {
             // unordered: the check is not made.
             let closed_by = self.x_before_drop - x_f;
             let travelled = !matches!(closed_by.partial_cmp(&p.loss_travel), Some(core::cmp::Ordering::Less));
-            if was_falling && travelled && armed && self.f_dot < p.mu_cld && deep && !exhaust_open {
+            // (D1): the fingertip must be inside x_h, which then follows it
+            // (inward at once, outward through the lag τ_h). A NaN x_f (or
+            // x_h) compares as unordered: the check is not made and x_h is
+            // left as it was.
+            let past_hold = !matches!(
+                x_f.partial_cmp(&self.x_held),
+                Some(core::cmp::Ordering::Greater | core::cmp::Ordering::Equal)
+            );
+            if x_f < self.x_held {
+                self.x_held = x_f;
+            } else if x_f > self.x_held {
+                self.x_held += (x_f - self.x_held) * dt / (p.loss_hold_tau + dt);
+            }
+            if was_falling && travelled && past_hold && armed && self.f_dot < p.mu_cld && deep && !exhaust_open {
                 self.contact = false;
                 self.contact_lost = true;
                 self.disarmed = true;
@@ -208,6 +276,7 @@ impl<T: Real> ContactDetector<T> {
                     self.falling = false;
                     self.f_before_drop = f_e;
                     self.x_before_drop = x_f;
+                    self.x_held = x_f;
                     self.contact = true;
                     self.contact_lost = false;
                     self.timer = T::zero();
@@ -483,13 +552,13 @@ mod tests {
         let run = |closing: f64| {
             let mut d = ContactDetector::<f64>::default();
             for _ in 0..200 {
-                d.update_blended(3.0, 0.017, DT, w, false, false, &p);
+                d.update_blended(3.0, 0.017, DT, w, false, EndStop::Clear, &p);
             }
             assert!(d.contact);
             // The force falls through a 10 ms lag; the tip closes at `closing` m/s.
             (1..=40).find(|&k| {
                 let (f, x) = (3.0 * (-(k as f64) * DT * 100.0).exp(), 0.017 - closing * k as f64 * DT);
-                d.update_blended(f, x, DT, w, false, false, &p) == ContactEvent::Lost
+                d.update_blended(f, x, DT, w, false, EndStop::Clear, &p) == ContactEvent::Lost
             })
         };
         // Released, the fingers close at 0.1 m/s: 0.5 mm after 5 ms.
@@ -497,6 +566,111 @@ mod tests {
         // The same fall with the fingers held still is no loss (it ends as a
         // release once F_e stays below the release threshold).
         assert_eq!(run(0.0), None);
+    }
+
+    /// Feeds (F_e, x_f) pairs with the exhaust closed and no stop; the
+    /// 1-based sample of the first loss, if any.
+    fn first_loss(d: &mut ContactDetector<f64>, p: &DetectParams<f64>, samples: &[(f64, f64)]) -> Option<usize> {
+        let w = fdot_blend(DT, p.tau_fdot);
+        let mut lost = None;
+        for (k, &(f, x)) in samples.iter().enumerate() {
+            if d.update_blended(f, x, DT, w, false, EndStop::Clear, p) == ContactEvent::Lost && lost.is_none() {
+                lost = Some(k + 1);
+            }
+        }
+        lost
+    }
+
+    /// A hand's 3 N push: the fingers are forced open from 40 to 46 mm within
+    /// 20 ms; 70 ms after the onset the estimate falls from its overshoot by
+    /// 30 % at −130 N/s while the ringing closes the fingers by 0.8 mm, which
+    /// meets the rate, the depth, the arming and `loss_travel`. The fingers
+    /// are still far outside the place the touch held them (x_h, D1): no
+    /// loss. With τ_h = 0 (x_h is the last sample's x_f, so the check only
+    /// asks the fingers to be closing) the same fall is one. When the hand
+    /// lets go after 1 s, the fingers close back past where it held them:
+    /// that is a loss, within 8 samples.
+    #[test]
+    fn ringing_of_a_push_that_holds_the_fingers_open_is_not_a_loss() {
+        let mut s = vec![(0.0, 0.040); 100];
+        s.extend((1..=70).map(|k| (3.5, 0.040 + 0.006 * (k.min(20) as f64 / 20.0))));
+        s.extend((1..=8).map(|k| (3.5 * (1.0 - 0.3 * k as f64 / 8.0), 0.046 - 1e-4 * k as f64)));
+        let p = params();
+        let mut d = ContactDetector::<f64>::default();
+        assert_eq!(first_loss(&mut d, &p, &s), None);
+        assert!(d.contact && !d.contact_lost);
+        let mut d0 = ContactDetector::<f64>::default();
+        let p0 = DetectParams { loss_hold_tau: 0.0, ..p };
+        assert!(matches!(first_loss(&mut d0, &p0, &s), Some(k) if k > 170), "{d0:?}");
+        // The push held 1 s, then let go: F_e through a 10 ms lag, the
+        // fingertip accelerating inward at 20 m/s² (0.5 mm after 7 ms).
+        let mut hold: Vec<(f64, f64)> = vec![(3.0, 0.046); 1000];
+        hold.extend((1..=20).map(|k| {
+            let t = k as f64 * DT;
+            (3.0 * (-t / 0.01).exp(), 0.046 - 10.0 * t * t)
+        }));
+        let lost = first_loss(&mut d, &p, &hold);
+        assert!(matches!(lost, Some(k) if (1001..=1008).contains(&k)), "{lost:?}");
+        assert!(d.contact_lost);
+    }
+
+    /// Unit 148 of the tolerance study, in miniature: a grasp's impact
+    /// drives the fingers 1.5 mm past where they then ring (16.0 against
+    /// 17.5 mm); 60 ms after the onset the estimate falls by a third while
+    /// the fingers close by 0.7 mm, still outside the place the impact held
+    /// them (x_h, D1): no loss, although every other rule is met (with
+    /// τ_h = 0 it is a loss). Held 0.5 s, x_h has come to the hold, and
+    /// the object pulled out is a loss within 8 samples.
+    #[test]
+    fn ringing_after_an_impact_is_not_a_loss_and_a_later_loss_is_still_fast() {
+        let p = params();
+        let mut s: Vec<(f64, f64)> = vec![(0.0, 0.030); 50];
+        s.push((1.5, 0.020));
+        s.push((1.5, 0.020)); // onset (2 ms debounce) at x_f = 20 mm
+        s.extend((1..=10).map(|k| (1.5 + 0.2 * k as f64, 0.020 - 0.4e-3 * k as f64))); // deepest 16 mm
+        s.extend((1..=20).map(|k| (3.5, 0.016 + 0.075e-3 * k as f64))); // rings back to 17.5 mm
+        s.extend((0..30).map(|_| (3.5, 0.0175)));
+        s.extend((1..=10).map(|k| (3.5 * (1.0 - k as f64 / 30.0), 0.0175 - 0.07e-3 * k as f64)));
+        let mut d = ContactDetector::<f64>::default();
+        assert_eq!(first_loss(&mut d, &p, &s), None);
+        assert!(d.contact && !d.contact_lost);
+        let mut d0 = ContactDetector::<f64>::default();
+        let p0 = DetectParams { loss_hold_tau: 0.0, ..p };
+        assert!(matches!(first_loss(&mut d0, &p0, &s), Some(k) if k > 112), "{d0:?}");
+        // The hold, then the loss: F_e through a 10 ms lag, the fingertip
+        // accelerating inward at 20 m/s² (0.5 mm after 7 ms).
+        let mut hold: Vec<(f64, f64)> = vec![(2.8, 0.0168); 500];
+        hold.extend((1..=20).map(|k| {
+            let t = k as f64 * DT;
+            (2.8 * (-t / 0.01).exp(), 0.0168 - 10.0 * t * t)
+        }));
+        let lost = first_loss(&mut d, &p, &hold);
+        assert!(matches!(lost, Some(k) if (501..=508).contains(&k)), "{lost:?}");
+        assert!(d.contact_lost);
+    }
+
+    /// At the opening stop the fingers are forced open: a contact there goes
+    /// on (no loss, no release while F_e stays up), and a loss off the stop
+    /// is still possible; the closing stop ends it (see below).
+    #[test]
+    fn the_opening_stop_does_not_end_a_contact() {
+        let p = params();
+        let w = fdot_blend(DT, p.tau_fdot);
+        let mut d = ContactDetector::<f64>::default();
+        for _ in 0..10 {
+            d.update_blended(3.0, 0.040, DT, w, false, EndStop::Clear, &p);
+        }
+        assert!(d.contact);
+        for _ in 0..200 {
+            assert_eq!(d.update_blended(3.0, 0.052, DT, w, false, EndStop::Opening, &p), ContactEvent::None);
+        }
+        assert!(d.contact && !d.contact_lost);
+        // No onset at the opening stop either.
+        let mut d = ContactDetector::<f64>::default();
+        for _ in 0..200 {
+            assert_eq!(d.update_blended(3.0, 0.052, DT, w, false, EndStop::Opening, &p), ContactEvent::None);
+        }
+        assert!(!d.contact);
     }
 
     #[test]
@@ -549,28 +723,28 @@ mod tests {
         let mut d = ContactDetector::<f64>::default();
         // A stop impact reported as 5 N: no contact however long it lasts.
         for _ in 0..200 {
-            assert_eq!(d.update_blended(5.0, f64::NAN, DT, w, false, true, &p), ContactEvent::None);
+            assert_eq!(d.update_blended(5.0, f64::NAN, DT, w, false, EndStop::Closing, &p), ContactEvent::None);
         }
         assert!(!d.contact);
         // Off the stop the same force is a contact after the debounce.
         let mut onset = None;
         for k in 1..=10 {
-            if d.update_blended(5.0, f64::NAN, DT, w, false, false, &p) == ContactEvent::Onset {
+            if d.update_blended(5.0, f64::NAN, DT, w, false, EndStop::Clear, &p) == ContactEvent::Onset {
                 onset = Some(k);
                 break;
             }
         }
         assert_eq!(onset, Some(2));
         // Reaching the stop during the contact, exhaust closed: a loss at once.
-        assert_eq!(d.update_blended(5.0, f64::NAN, DT, w, false, true, &p), ContactEvent::Lost);
+        assert_eq!(d.update_blended(5.0, f64::NAN, DT, w, false, EndStop::Closing, &p), ContactEvent::Lost);
         assert!(d.contact_lost && !d.contact);
         // The same with the exhaust open is a release.
         let mut d = ContactDetector::<f64>::default();
         for _ in 0..10 {
-            d.update_blended(5.0, f64::NAN, DT, w, true, false, &p);
+            d.update_blended(5.0, f64::NAN, DT, w, true, EndStop::Clear, &p);
         }
         assert!(d.contact);
-        assert_eq!(d.update_blended(5.0, f64::NAN, DT, w, true, true, &p), ContactEvent::Release);
+        assert_eq!(d.update_blended(5.0, f64::NAN, DT, w, true, EndStop::Closing, &p), ContactEvent::Release);
         assert!(!d.contact && !d.contact_lost);
     }
 

@@ -417,6 +417,20 @@ macro_rules! for_each_param {
                 loss_travel: Real = 0.5e-3;
                     709, Tunable, "m", "mm", [non_negative], "Fig. 18",
                     "Contact loss also needs the fingertip to have closed this far since the fall began (a lost object no longer stops the fingers; a dip of the estimate moves them less)";
+                /// (D1 in [`crate::detection`]). Default 150 ms. Why: a loss needs the
+                /// fingertip inside x_h, the place the touch holds the fingers, which
+                /// follows the tip inward at once and outward through this lag. Slow
+                /// against the ringing after an impact or a push's onset (a period of
+                /// 50–65 ms on the plant): an outward swing of 30 ms moves x_h by 18 %
+                /// of it, and the 40-unit study had no false loss from 50 ms to 1 s
+                /// (at 30 ms two pushes' ringing latched one, at 20 ms eight). Fast
+                /// against a hold: an impact's overshoot, up to 1.7 mm past the hold,
+                /// is 2 % of that after 0.6 s, and the loss latency of the study stays
+                /// 6–9 ms; a push that held the fingers 10 mm open for 0.4 s leaves
+                /// x_h 0.7 mm outside the hold.
+                loss_hold_tau: Real = 0.15;
+                    710, Tunable, "s", "ms", [non_negative], "Fig. 18",
+                    "Contact loss also needs the fingertip closed past where the touch holds the fingers: that place follows the tip inward at once and outward through this lag (the ringing's swings move it little)";
             }
             /// Passive-mode constants, SI units.
             ///

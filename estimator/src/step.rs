@@ -21,7 +21,7 @@
 //!    transients ([`crate::observer`]), gives F_e and its 1-σ uncertainty;
 //! 7. the end stops ([`crate::stop`]): at a stop the external force alone is
 //!    estimated from the one-sided bound the stop leaves (S1–S5);
-use crate::detection::ContactEvent;
+use crate::detection::{ContactEvent, EndStop};
 use crate::error::{err, ParamError};
 use crate::faults::{ChannelLimits, JUMP_SIGMAS};
 use crate::gas::ThermalState;
@@ -607,13 +607,21 @@ fn detect_contact<T: Real>(
     x_f: T,
     f: &Force<T>,
 ) {
+    // Which stop matters to the contact logic: the closing one ends a
+    // contact, the opening one does not (crate::detection). `upper` is the
+    // stop last reached, the one `at_stop` refers to.
+    let stop = match (f.at_stop, s.stop.upper) {
+        (false, _) => EndStop::Clear,
+        (true, true) => EndStop::Closing,
+        (true, false) => EndStop::Opening,
+    };
     match s.contact.update_blended(
         f.F_e,
         x_f,
         a.dt,
         a.gains.fdot,
         a.input.valve_exhaust,
-        f.at_stop,
+        stop,
         &prm.detect,
     ) {
         ContactEvent::Onset => s.stiffness.start(x_f, f.F_e),

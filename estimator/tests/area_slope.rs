@@ -57,7 +57,15 @@ fn with_no_slope_every_output_is_bit_identical_to_the_constant_area() {
 /// new tube stage is skipped at its defaults (`actuator.C_tube` =
 /// `actuator.tau_line` = 0), so what this test proves, a slope of 0 giving
 /// the constant area's outputs bit for bit, still holds.
-const RECORDED_BEFORE_THE_SLOPE: u64 = 0xdf5c_f418_93c5_8dc3;
+///
+/// Re-recorded again (was 0xdf5c_f418_93c5_8dc3) when a loss came to need
+/// the fingertip past the place the touch held it (`detect.loss_hold_tau`,
+/// D1 in `detection`): this grasp's 3 N force holds the fingers 10 mm open
+/// for 0.4 s, and its removal is now flagged 2 samples later (1.008 s
+/// instead of 1.006 s), the stiffness fit running on for those 2 samples.
+/// With D1 switched off in the code the old fingerprint came back, so
+/// nothing but the detection moved.
+const RECORDED_BEFORE_THE_SLOPE: u64 = 0x7010_46fd_4673_1542;
 
 /// A static held grasp at y_hold: P2 from Boyle (Eq. 20), P1 above what the
 /// spring needs, valves closed. Returns the mean F_e over the last 0.5 s of 2 s.
