@@ -39,8 +39,8 @@
 //!   after the push began in 20 of the 80 passive runs of a 40-unit study:
 //!   the push had swung the fingers open, the ringing closed them by
 //!   `loss_travel` while the estimate fell from its overshoot. They were
-//!   2.6 mm outside x_h then. A grasp's ringing stays outside the impact's
-//!   deepest point (unit 148 of the study: 0.8 mm outside it when its
+//!   3.5–10 mm outside x_h then. A grasp's ringing stays outside the
+//!   impact's deepest point (unit 148 of the study: 0.9 mm outside x_h when its
 //!   estimate fell by a third, 75 ms after the onset, which latched a loss
 //!   and hid the real one). After a real loss the fingers close past the
 //!   hold at once: x_h has long settled there. A push that held the
