@@ -23,6 +23,7 @@ FIGURES = (
     ("false_contacts_per_h", "false contacts", "1/h", 1.0),
     ("false_losses_per_h", "false contact losses", "1/h", 1.0),
     ("onset_latency", "contact onset latency", "ms", 1e3),
+    ("onset_force_rise", "true force rise during the onset latency", "N", 1.0),
     ("loss_latency", "contact-loss latency", "ms", 1e3),
     ("stiffness_rel", "stiffness error", "%", 100.0),
     ("sensor_faults", "sensor faults", "samples", 1.0),

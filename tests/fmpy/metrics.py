@@ -270,6 +270,36 @@ def onset_latencies(r: Result, limit: float = LATENCY_LIMIT, min_force: float = 
     return out
 
 
+def onset_force_rises(r: Result, limit: float = LATENCY_LIMIT, min_force: float = DETECTABLE_FORCE) -> list[float]:
+    """For each true contact of :func:`onset_latencies`, how much the true
+    mean finger force rose from its crossing of ``min_force`` to the sample
+    where ``contact`` was first raised [N] (0 if the estimate saw it first;
+    inf if not within limit after the crossing).
+
+    What an onset latency cost in force. The latency of a slow squeeze is
+    the estimate's force error over the force's rate of rise (at 2 N/s a
+    0.03 N error is 15 ms), so a long latency there costs little force; a
+    short one at an impact that rises 3 N in 5 ms costs much."""
+    est = r["est.contact"].astype(bool)
+    force = mean_finger_force(r)
+    ends = falling_edges(r["true_contact"])
+    out = []
+    for i in rising_edges(r["true_contact"]):
+        later_ends = ends[ends > i]
+        j = int(later_ends[0]) if len(later_ends) else len(r.t)
+        above = np.flatnonzero(force[i:j] >= min_force)
+        if not len(above):
+            continue
+        c = i + int(above[0])
+        stop = int(np.searchsorted(r.t, r.t[c] + limit, side="left"))
+        seen = np.flatnonzero(est[i:stop])
+        if not len(seen):
+            out.append(float("inf"))
+        else:
+            out.append(float(force[max(i + int(seen[0]), c)] - force[c]))
+    return out
+
+
 def loss_latencies(r: Result, loss_times, limit: float = LATENCY_LIMIT) -> list[float]:
     """For each time the object was taken away, the time to the first rising
     edge of ``contact_lost`` (inf if none within limit)."""
@@ -336,6 +366,8 @@ def whole_run(r: Result, loss_times=(), half_width: float | None = None) -> dict
     - ``onset_latency``: worst contact onset latency [s], from the true force
       reaching DETECTABLE_FORCE to the estimated contact (nan: no such
       contact; inf: one was missed);
+    - ``onset_force_rise``: the largest rise of the true force during an
+      onset latency (:func:`onset_force_rises`) [N] (nan, inf as above);
     - ``loss_latency``: worst contact-loss latency over ``loss_times`` [s];
     - ``stiffness_rel``: relative stiffness error at the end of a grasp,
       for runs given the object's ``half_width`` (nan otherwise);
@@ -359,6 +391,7 @@ def whole_run(r: Result, loss_times=(), half_width: float | None = None) -> dict
         "false_contacts": fc, "false_contacts_per_h": fc * 3600.0 / dur,
         "false_losses": fl, "false_losses_per_h": fl * 3600.0 / dur,
         "onset_latency": _worst(onset_latencies(r)),
+        "onset_force_rise": _worst(onset_force_rises(r)),
         "loss_latency": _worst(loss_latencies(r, loss_times)),
         "stiffness_rel": float("nan"),
         "sensor_faults": int(np.count_nonzero(r["est.sensor_fault"])),

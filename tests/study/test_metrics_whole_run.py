@@ -61,6 +61,28 @@ def test_false_contacts_and_latencies():
     assert m["loss_latency"] == pytest.approx(0.951 - 0.9)
 
 
+def test_what_an_onset_latency_costs_in_force():
+    """A squeeze rising at 2 N/s declared 30 ms after it crossed 1 N rose
+    0.06 N meanwhile; a step to 3 N seen 2 ms late rose 0 N (it was at 3 N
+    at the crossing already), one seen 2 samples early counts 0; a missed
+    one is infinite; the run's figure is the worst."""
+    r = run()
+    tc, ec, f = r.signals["true_contact"], r.signals["est.contact"], r.signals["true_F_e"]
+    tc[100:1000] = True
+    f[100:1000] = 2.0 * (r.t[100:1000] - r.t[99])     # 2 N/s from t = 0.100 s: 1 N at 0.600 s
+    ec[629:1000] = True                               # raised at 0.630 s
+    tc[1200:1300] = True
+    f[1200:1300] = 3.0
+    ec[1202:1300] = True
+    tc[1500:1600] = True
+    f[1500:1600] = 1.5
+    ec[1498:1600] = True
+    assert M.onset_force_rises(r) == pytest.approx([0.060, 0.0, 0.0])
+    assert M.whole_run(r)["onset_force_rise"] == pytest.approx(0.060)
+    ec[629:1000] = False
+    assert M.onset_force_rises(r)[0] == float("inf")
+
+
 def test_a_hand_pushing_the_fingers_is_touch_not_a_false_contact():
     """The plant's true_contact is object contact only; a hand's push shows
     in the true finger forces alone. A contact raised while the hand pushes
