@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="Mechanoreception" guid="{71bd793b-202e-5b78-b655-a25cd7eac239}" description="Pressure-only proprioception and contact sensing for an antagonistic-bellows soft gripper" author="mechanoreception project" version="0.1.0" generationTool="mechanoreception-fmu 0.1.0 (Rust fmi2 layer)" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="Mechanoreception" guid="{39f32b50-c06a-5829-919e-717df1beb47d}" description="Pressure-only proprioception and contact sensing for an antagonistic-bellows soft gripper" author="mechanoreception project" version="0.1.0" generationTool="mechanoreception-fmu 0.1.0 (Rust fmi2 layer)" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="Mechanoreception" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="Pa">
@@ -358,6 +358,9 @@
     </ScalarVariable>
     <ScalarVariable name="stop.sigma_speed" valueReference="1005" description="At an end stop, the observer&apos;s error per m/s of slider speed (friction it does not model): its estimate is weighted by it there" causality="parameter" variability="tunable">
       <Real unit="N.s/m" min="0" start="6"/>
+    </ScalarVariable>
+    <ScalarVariable name="stop.v_rest" valueReference="1006" description="Speed below which a slider in the stop&apos;s band rests on the stop; leaving from rest faster than this voids the estimate held there" causality="parameter" variability="tunable">
+      <Real unit="m/s" displayUnit="mm/s" min="0" start="0.01"/>
     </ScalarVariable>
     <ScalarVariable name="faults.stuck_readings" valueReference="900" description="A reading equal to this many readings before it is a stuck sensor or a dropout (0 = off; needs a sensor whose noise exceeds its resolution)" causality="parameter" variability="tunable">
       <Real min="0" start="0"/>

@@ -405,6 +405,10 @@ typedef struct mech_stop_params {
    * At an end stop, the observer's error per m/s of slider speed (friction it does not model): its estimate is weighted by it there, N.s/m.
    */
   double sigma_speed;
+  /**
+   * Speed below which a slider in the stop's band rests on the stop; leaving from rest faster than this voids the estimate held there, m/s.
+   */
+  double v_rest;
 } mech_stop_params;
 
 /**

@@ -496,6 +496,19 @@ macro_rules! for_each_param {
                 sigma_speed: Real = 6.0;
                     1005, Tunable, "N.s/m", "", [non_negative], "",
                     "At an end stop, the observer's error per m/s of slider speed (friction it does not model): its estimate is weighted by it there";
+                /// (S7 in [`crate::stop`]): a slider in the band whose |ẏ| stays at most
+                /// this for `stop::REST_TIME` rests on the stop; one that then moves away
+                /// from it faster has left it, and the held estimate is void. Default
+                /// 10 mm/s: ẏ's noise at rest is σ_v̂ = 124 σ_y per second (the velocity
+                /// filter's gain at ω_v = 400 rad/s), 2.4 mm/s at the 19 µm of Fig. 12, and
+                /// |ẏ| at rest on the stop stayed below 6 mm/s on the simulated gripper;
+                /// after a hand let go the slider passed 10 mm/s 6–7 ms later. A bounce
+                /// crosses the band at 30–180 mm/s, and at 20 mm/s the late ringing of a
+                /// squeeze against the stop still carried the stop's impulses (a 2 N
+                /// error when taken for a leaving).
+                v_rest: Real = 0.01;
+                    1006, Tunable, "m/s", "mm/s", [non_negative], "",
+                    "Speed below which a slider in the stop's band rests on the stop; leaving from rest faster than this voids the estimate held there";
             }
             /// Sensor supervision over time: 0 switches a check off, and every check is off by default.
             ///

@@ -20,7 +20,8 @@
 //! 6. the momentum observer (Eq. 27–34, ERRATA 9–10), its gain scheduled on
 //!    transients ([`crate::observer`]), gives F_e and its 1-σ uncertainty;
 //! 7. the end stops ([`crate::stop`]): at a stop the external force alone is
-//!    estimated from the one-sided bound the stop leaves (S1–S5);
+//!    estimated from the one-sided bound the stop leaves (S1–S5), until the
+//!    slider leaves it from rest (S7);
 use crate::detection::ContactEvent;
 use crate::error::{err, ParamError};
 use crate::faults::{ChannelLimits, JUMP_SIGMAS};
@@ -526,7 +527,9 @@ fn linkage_pose<T: Real>(
 /// scheduled on transients, giving F_e (Eq. 34) and its 1-σ uncertainty, and
 /// the end stops ([`crate::stop`]): at a stop the observer runs on, but what
 /// is reported is the stop's estimate of the external force alone (S1–S5),
-/// since the stop's own force is not the object's.
+/// since the stop's own force is not the object's; once the slider leaves
+/// the stop from rest, the stop carries no load and the observer's estimate
+/// is reported again (S7).
 #[inline(always)]
 #[allow(non_snake_case)]
 fn contact_force<T: Real>(
@@ -566,12 +569,20 @@ fn contact_force<T: Real>(
     let sigma_model = prm.observer.sigma_model;
     let var_obs = sigma_r * sigma_r + sigma_model * sigma_model;
     let was_at_stop = s.stop.at_stop;
-    let at_stop = s.stop.update(y, dt, &prm.stop);
-    let (F_e, F_e_sigma) = if at_stop {
-        // S2, S4: the observer's error in fast motion (crate::stop).
-        let speed = prm.stop.sigma_speed * k.y_dot;
-        if !was_at_stop {
-            // S2: what pushed the slider here is the last estimate off the stop.
+    let was_left = s.stop.left;
+    let at_stop = s.stop.update(y, k.y_dot, dt, &prm.stop);
+    // S2, S4, S7: the observer's error in fast motion (crate::stop).
+    let speed = prm.stop.sigma_speed * k.y_dot;
+    let (F_e, F_e_sigma) = if at_stop && s.stop.left {
+        // S7: the slider left the stop from rest; the stop carries no load
+        // and the held estimate is void: the observer's, with its error in
+        // fast motion, on the side S1 leaves (the fingers are still closed,
+        // or open, on nothing).
+        (s.stop.one_sided(f_obs), (var_obs + speed * speed).sqrt())
+    } else if at_stop {
+        if !was_at_stop || was_left {
+            // S2: what pushed the slider here is the last estimate off the
+            // stop (or, back on it after S7, the observer's last).
             let sigma = s.last.F_e_sigma;
             s.stop.arrive(s.last.F_e, (sigma * sigma + speed * speed).sqrt());
         }

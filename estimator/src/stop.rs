@@ -75,10 +75,10 @@
 //!   R and P, so an estimate taken at speed is weighed as what it is.
 //! - A held F̂ that f_obs keeps contradicting is given up once P has grown
 //!   so much that the gate admits f_obs: F̂ is a belief that ages honestly.
-//!   The price of the evidence threshold is paid at a release: the hand
-//!   lets go, the slider leaves the stop at 0.3 m/s and the held −3 N stays
-//!   until the motion slows (2.96 N of error 15 ms after the release on the
-//!   plant, with σ_F = 1.3 N by then).
+//!   The price of the evidence threshold would be paid at a release (the
+//!   hand lets go, the slider leaves the stop at 0.3 m/s and the held −3 N
+//!   stays until the motion slows, 2.96 N of error 15 ms after the release
+//!   on the plant): leaving from rest voids the hold instead (S7, below).
 //!
 //! The observer itself runs on through the stop, but a censored sample is
 //! kept out of its memory (S6): its residual is set to the reported F_e
@@ -89,6 +89,49 @@
 //! for seconds would inflate V as a transient that never ends. When the
 //! slider leaves, the first innovations are the change the stop hid (a hand
 //! that let go), and the gain rises at once to follow it.
+//!
+//! # Leaving the stop from rest (S7)
+//!
+//! The held F̂ rests on the bound (S1), and the bound rests on the stop
+//! touching the slider. A slider that rests on the stop (ŷ in the band,
+//! |ẏ| ≤ `stop.v_rest` for [`REST_TIME`]) and then moves away from it has
+//! lost that support twice over: a stop pushes, never pulls, so it carries
+//! no load once the slider moves off it; and a slider at rest starts to move
+//! off only when the net force on it points away, i.e. when the external
+//! force that held it there has fallen below the holding force f_s (the
+//! static balance at the stop's edge, f_obs = F_ext + F_stop = f_s with
+//! F_stop = 0 there):
+//!
+//! ```text
+//! resting:  ŷ in the band and |ẏ| ≤ v_rest for REST_TIME
+//! leaving:  resting, then ẏ away from the stop (−ẏ at the upper stop) > v_rest,     (S7)
+//!           with |F̂| > 2 √P (a held force that claims to have held the slider)
+//!           ⇒ F_stop = 0 and F_ext > f_s ≥ F̂ (upper; mirrored at the lower stop):
+//!           F̂ is void;  F_e = min(0, f_obs),  σ_F² = R
+//! ```
+//!
+//! (max at the lower stop: the fingers that left it are still open on
+//! nothing, as in S1) until ŷ is in the band again without moving away, where the stop may
+//! carry a load again and the estimate restarts as an arrival (S2) from the
+//! last F_e and σ_F. R keeps the speed term (c_v ẏ)², the observer's error
+//! in fast motion, so σ_F stays honest while the slider swings off.
+//!
+//! The held F̂ is at most f_s (a load makes f_obs > F̂, and a tighter f_obs
+//! is followed, S4), so the leaving itself contradicts a held force that
+//! claims to have held the slider there. A held 0 it does not contradict
+//! (the actuator drove the slider onto the stop and pulls it off again, when
+//! the observer trails the valves' transients: reporting it instead of the
+//! held 0 raised the whole-run F_e max of the free movement by up to 0.2 N
+//! and of the thermal steps by 0.5 N on the tolerance study's grippers).
+//! Without S7 the
+//! hand's −3 N stayed for the 50 ms of `stop.hold` after it let go (a 2.4–3 N
+//! error on the simulated grippers of the tolerance study, the whole-run p99
+//! of passive mode at y = 6 mm). A bounce does not rest: the slider crosses
+//! the band at 30–180 mm/s, the hand's force is unchanged and the flight
+//! after an impact is still read through S4. [`REST_TIME`] (20 ms) exceeds
+//! the time the filtered ẏ of a bounce's turn stays near 0, and a ringing
+//! faster than `stop.v_rest` stays below it for less than half its period
+//! (19–33 ms on the simulated gripper).
 //!
 //! The band must exceed the worst error of ŷ near the stop (the Fig. 12
 //! displacement error is 0.23 mm at most on the simulated gripper) and stay
@@ -108,6 +151,14 @@ pub const GATE_SIGMAS: f64 = 3.0;
 /// f_obs within 2 σ of F̂ leaves F̂ as it is.
 pub const EVIDENCE_SIGMAS: f64 = 2.0;
 
+/// How long a slider in the band must stay slower than `stop.v_rest` to
+/// rest on the stop (S7), s: 20 ms, eight time constants 1/ω_v of the
+/// velocity filter, so that neither the filtered ẏ passing through 0 at a
+/// bounce's turn (within 2–3 ms) nor a ringing on the stop faster than
+/// `stop.v_rest` (below it for less than half a period of 38–65 ms) is
+/// taken for rest.
+pub const REST_TIME: f64 = 0.02;
+
 /// Whether the slider is at a stop, with the hold-off after it left the band,
 /// and the estimate of the external force there (module doc, S1–S5).
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize, Default)]
@@ -124,6 +175,11 @@ pub struct StopMonitor<T> {
     pub force: T,
     /// P: its variance, N².
     pub var: T,
+    /// How long the slider has rested in the band (|ẏ| ≤ `stop.v_rest`), s (S7).
+    pub rest: T,
+    /// The slider left the stop from rest and has not come back onto it:
+    /// the held estimate is void and F_e is the observer's (S7).
+    pub left: bool,
 }
 
 /// What is reported at the stop for one sample (S5).
@@ -153,8 +209,11 @@ impl<T: Real> StopMonitor<T> {
     }
 
     /// `f` limited to the side an external force can have at this stop:
-    /// ≤ 0 at the upper one, ≥ 0 at the lower one (S1).
-    fn one_sided(&self, f: T) -> T {
+    /// ≤ 0 at the upper one, ≥ 0 at the lower one (S1). After S7 the
+    /// observer's estimate is reported through it: the fingers that left the
+    /// upper stop are still closed on nothing, so an external force can
+    /// still only close them.
+    pub fn one_sided(&self, f: T) -> T {
         if self.upper {
             f.min(T::zero())
         } else {
@@ -214,8 +273,12 @@ impl<T: Real> StopMonitor<T> {
         y > p.y_max + p.band || y < p.y_min - p.band
     }
 
-    /// Feeds the sample's ŷ (m) after `dt` (s); returns whether the slider is at a stop.
-    pub fn update(&mut self, y: T, dt: T, p: &StopParams<T>) -> bool {
+    /// Feeds the sample's ŷ (m) and ẏ (m/s) after `dt` (s); returns whether
+    /// the slider is at a stop. Also decides S7: [`StopMonitor::left`] is set
+    /// when a slider that rested on the stop moves away from it faster than
+    /// `stop.v_rest`, and cleared when it is in the band again without
+    /// moving away (or the stop state ends).
+    pub fn update(&mut self, y: T, v: T, dt: T, p: &StopParams<T>) -> bool {
         let in_band = y >= p.y_max - p.band || y <= p.y_min + p.band;
         self.in_band = in_band;
         if in_band {
@@ -229,6 +292,24 @@ impl<T: Real> StopMonitor<T> {
                 self.at_stop = false;
                 self.since = T::zero();
             }
+        }
+        // S7. Away from the stop: −ẏ at the upper one (the fingers open).
+        let away = if self.upper { -v } else { v };
+        let rested = self.rest >= c::<T>(REST_TIME) - dt * c::<T>(0.5);
+        if in_band && v.abs() <= p.v_rest {
+            self.rest += dt;
+        } else {
+            self.rest = T::zero();
+        }
+        // Only a held force the leaving contradicts is void: one on the
+        // stop's side beyond 2 σ (S2's test), which claims that an external
+        // force held the slider there. A held 0 (the actuator drove the
+        // slider onto the stop and now pulls it off) is not contradicted.
+        let claims = self.force.abs() > c::<T>(2.0) * self.var.sqrt();
+        if rested && away > p.v_rest && claims {
+            self.left = true;
+        } else if (in_band && away <= p.v_rest) || !self.at_stop {
+            self.left = false;
         }
         self.at_stop
     }
@@ -246,7 +327,7 @@ mod tests {
     fn arrived_upper(f: f64, sigma: f64) -> (StopMonitor<f64>, StopParams<f64>) {
         let p = StopParams::default();
         let mut m = StopMonitor::<f64>::default();
-        assert!(m.update(9.8e-3, DT, &p));
+        assert!(m.update(9.8e-3, 0.0, DT, &p));
         m.arrive(f, sigma);
         (m, p)
     }
@@ -282,7 +363,7 @@ mod tests {
         assert_eq!(m.force, 0.0);
         let p = StopParams::default();
         let mut lo = StopMonitor::<f64>::default();
-        lo.update(-14.8e-3, DT, &p);
+        lo.update(-14.8e-3, 0.0, DT, &p);
         lo.arrive(-0.7, 0.1);
         assert_eq!(lo.force, 0.0);
         lo.arrive(0.4, 0.1);
@@ -300,11 +381,11 @@ mod tests {
         for upper in [true, false] {
             let mut m = StopMonitor::<f64>::default();
             let (y_in, y_out) = if upper { (9.8e-3, 9.0e-3) } else { (-14.8e-3, -14.0e-3) };
-            m.update(y_in, DT, &p);
+            m.update(y_in, 0.0, DT, &p);
             m.arrive(2.0 * noise.gauss(), 0.2);
             let mut censored = 0;
             for k in 0..5000 {
-                m.update(if k % 7 < 5 { y_in } else { y_out }, DT, &p);
+                m.update(if k % 7 < 5 { y_in } else { y_out }, 0.0, DT, &p);
                 let load = if k % 200 < 20 { 30.0 } else { 0.0 };
                 let f_obs = 3.0 * noise.gauss() + if upper { load } else { -load };
                 let before = m.force;
@@ -345,7 +426,7 @@ mod tests {
             assert!(out.censored);
         }
         assert_eq!(out.force, held);
-        m.update(9.0e-3, DT, &p);
+        m.update(9.0e-3, 0.0, DT, &p);
         for _ in 0..10 {
             out = m.track(0.0, var_obs, 0.05, DT, &p);
         }
@@ -392,32 +473,107 @@ mod tests {
         assert!((out.sigma - (0.1 + p.drift * 0.1)).abs() < 1e-9, "{}", out.sigma);
     }
 
+    /// S7: a slider that rests in the band for REST_TIME and then moves away
+    /// from the stop faster than `stop.v_rest` has left it, and only such a
+    /// slider: the same motion without the rest before it (a bounce, which
+    /// crosses the band at speed) leaves the held estimate in force. Back in
+    /// the band without moving away, the stop may be loaded again.
+    #[test]
+    fn leaving_from_rest_voids_the_hold_and_a_bounce_does_not() {
+        let p = StopParams::default();
+        let v_away = -2.0 * p.v_rest; // opening: away from the upper stop
+        let rest_samples = (REST_TIME / DT).round() as usize;
+        // Rested one sample short of REST_TIME (the arrival's sample is the
+        // first): moving away is no leaving.
+        let (mut m, _) = arrived_upper(-3.0, 0.1);
+        for _ in 0..rest_samples - 2 {
+            m.update(9.8e-3, 0.5 * p.v_rest, DT, &p);
+        }
+        m.update(9.7e-3, v_away, DT, &p);
+        assert!(!m.left, "left after a rest shorter than REST_TIME");
+        // Rested REST_TIME, holding 0 (the actuator drove the slider here):
+        // the leaving does not contradict it.
+        let mut m = StopMonitor::<f64>::default();
+        for _ in 0..rest_samples {
+            m.update(9.8e-3, 0.0, DT, &p);
+        }
+        m.update(9.7e-3, v_away, DT, &p);
+        assert!(!m.left, "a held 0 was voided");
+        // Rested REST_TIME holding a hand's −3 N: the first sample moving
+        // away leaves, in the band.
+        let (mut m, _) = arrived_upper(-3.0, 0.1);
+        for _ in 0..rest_samples {
+            m.update(9.8e-3, -0.5 * p.v_rest, DT, &p);
+            assert!(!m.left);
+        }
+        assert!(m.update(9.7e-3, v_away, DT, &p) && m.in_band && m.left);
+        // Still away out of the band: left, and still at the stop (no contact).
+        assert!(m.update(9.0e-3, v_away, DT, &p) && m.left);
+        // Moving towards the stop out of the band changes nothing until it is
+        // in the band again, where it may touch: no longer left.
+        assert!(m.update(9.2e-3, -v_away, DT, &p) && m.left);
+        assert!(m.update(9.6e-3, -v_away, DT, &p) && !m.left);
+        // Moving away from the lower stop is +ẏ: a rest there then +ẏ leaves.
+        let mut lo = StopMonitor::<f64>::default();
+        lo.update(-14.8e-3, 0.0, DT, &p);
+        lo.arrive(2.0, 0.1);
+        for _ in 0..rest_samples {
+            lo.update(-14.8e-3, 0.0, DT, &p);
+        }
+        lo.update(-14.7e-3, v_away, DT, &p);
+        assert!(!lo.left, "−ẏ pushes onto the lower stop");
+        for _ in 0..rest_samples {
+            lo.update(-14.8e-3, 0.0, DT, &p);
+        }
+        lo.update(-14.7e-3, -v_away, DT, &p);
+        assert!(lo.left);
+        // A bounce: in through the band at 0.1 m/s and out again, reversing
+        // within it; |ẏ| stays below v_rest for less than REST_TIME.
+        let (mut b, _) = arrived_upper(-3.0, 0.1);
+        for k in 0..40 {
+            let v = 0.1 * (1.0 - k as f64 / 20.0);
+            b.update(9.6e-3 + 1e-4 * (1.0 - ((k as f64 - 20.0) / 20.0).powi(2)), v, DT, &p);
+            assert!(!b.left, "sample {k}");
+        }
+        // The stop state ending clears S7.
+        for _ in 0..rest_samples {
+            m.update(9.8e-3, 0.0, DT, &p);
+        }
+        m.update(9.7e-3, v_away, DT, &p);
+        assert!(m.left);
+        let n = (p.hold / DT).round() as usize;
+        for _ in 0..n {
+            m.update(5.0e-3, v_away, DT, &p);
+        }
+        assert!(!m.at_stop && !m.left);
+    }
+
     #[test]
     fn band_and_hold() {
         let p = StopParams::default();
         let mut m = StopMonitor::<f64>::default();
         let dt = 1e-3;
-        assert!(!m.update(9.4e-3, dt, &p));
-        assert!(!m.update(-14.4e-3, dt, &p));
-        assert!(m.update(9.6e-3, dt, &p));
+        assert!(!m.update(9.4e-3, 0.0, dt, &p));
+        assert!(!m.update(-14.4e-3, 0.0, dt, &p));
+        assert!(m.update(9.6e-3, 0.0, dt, &p));
         // Bouncing out of the band: still at the stop for 50 ms, then free.
         let mut free_after = None;
         for k in 1..=100 {
-            if !m.update(8.0e-3, dt, &p) {
+            if !m.update(8.0e-3, 0.0, dt, &p) {
                 free_after = Some(k);
                 break;
             }
         }
         assert_eq!(free_after, Some(50));
         // A bounce back into the band restarts the hold.
-        assert!(m.update(-14.6e-3, dt, &p));
+        assert!(m.update(-14.6e-3, 0.0, dt, &p));
         for _ in 0..30 {
-            m.update(0.0, dt, &p);
+            m.update(0.0, 0.0, dt, &p);
         }
-        assert!(m.update(9.9e-3, dt, &p));
+        assert!(m.update(9.9e-3, 0.0, dt, &p));
         for _ in 0..49 {
-            assert!(m.update(0.0, dt, &p));
+            assert!(m.update(0.0, 0.0, dt, &p));
         }
-        assert!(!m.update(0.0, dt, &p));
+        assert!(!m.update(0.0, 0.0, dt, &p));
     }
 }

@@ -120,9 +120,10 @@ def test_passive_squeeze_onto_the_stop(runs):
     assert np.all(r["est.F_e"][stop & (r["est.y"] > 0.0)] <= 0.0)
 
 
-@pytest.mark.xfail(strict=True, reason="measured 2026-12-18: 2.96 N 15 ms after the hand lets go (the slider "
-                   "leaves the stop at 0.3 m/s, where the observer's friction error keeps the held -3 N) and "
-                   "2.37 N in the flight after a bounce (target 1.5 N, not met)")
+@pytest.mark.xfail(strict=True, reason="measured 2026-12-18, after S7 (leaving the stop from rest voids the held "
+                   "-3 N, which used to stay 50 ms after the hand let go, 2.96 N 15 ms after it): 2.35 N at "
+                   "t = 2.043 s, in the flight after the first bounce of the squeeze onto the stop, where the "
+                   "velocity filter still carries the impact (target 1.5 N, not met)")
 def test_passive_squeeze_whole_run_within_the_force_bound(runs):
     """The same run: |F_e error| within the issue's F_e bound over the whole
     run outside the onset-latency budget after each step of the hand's
