@@ -22,6 +22,9 @@
 //! 7. the end stops ([`crate::stop`]): at a stop the external force alone is
 //!    estimated from the one-sided bound the stop leaves (S1–S5), until the
 //!    slider leaves it from rest (S7);
+//! 8. contact, contact loss and stiffness ([`crate::detection`]), the
+//!    contact decision given F_e less the observer's speed error while the
+//!    fingers open (S8).
 use crate::detection::ContactEvent;
 use crate::error::{err, ParamError};
 use crate::faults::{ChannelLimits, JUMP_SIGMAS};
@@ -388,6 +391,9 @@ struct Force<T> {
     F_e_sigma: T,
     /// The slider is at an end stop ([`crate::stop`]).
     at_stop: bool,
+    /// What the contact decision is given, N: F_e less the observer's error
+    /// in fast motion while the fingers open (S8, [`contact_evidence`]).
+    evidence: T,
 }
 
 /// Stage 2–3a: tare P0,2 on the first sample (`calib.tare_at_init`), advance
@@ -605,11 +611,50 @@ fn contact_force<T: Real>(
         F_e,
         F_e_sigma,
         at_stop,
+        evidence: contact_evidence(F_e, k.y_dot, prm.stop.sigma_speed, prm.stop.v_rest),
+    }
+}
+
+/// S8: the force the contact decision is given, N:
+///
+/// ```text
+/// F_e − c_v max(0, −ẏ − v_rest)                                     (S8)
+/// ```
+///
+/// the observer's error in fast motion (c_v = `stop.sigma_speed`, per m/s)
+/// while the fingers open (ẏ < 0) faster than the velocity noise
+/// (v_rest = `stop.v_rest`, the speed below which the slider counts as
+/// still: without it the noise of ẏ at a sponge's slow onset, where the
+/// fingers have all but stopped, took 0.03 N off and delayed the onsets by
+/// up to 19 ms on the tolerance study's grippers).
+///
+/// The observer trails the slider's fast swings: the velocity filter lags a
+/// strong deceleration (ẏ by 4.6 ms at constant acceleration), the model has
+/// no friction or damping, and the passive chamber's line delays ŷ. After a
+/// hand lets go of a squeeze the fingers swing open at 0.2–0.3 m/s, and at
+/// the turn of that swing F_e overshot to 1.0–1.3 N with no touch (all 16 of
+/// the tolerance study's passive-mode false contacts, 30–40 ms after the
+/// release, at ẏ = −0.14 to −0.26 m/s). Contact is F_e above μ_cd by
+/// evidence, so while the fingers open it must exceed μ_cd by that error.
+/// Closing is left alone: a grasp closes onto its object (ẏ > 0 up to the
+/// onset, 0.03–0.17 m/s on the plant), and a margin there would delay every
+/// onset; a force opening the fingers while they already open is a push (a
+/// hand forcing them open, +3 N in Fig. 17), which passes the margin. F_e
+/// itself, the stiffness fit and the outputs are not changed.
+#[inline(always)]
+fn contact_evidence<T: Real>(f_e: T, y_dot: T, c_v: T, v_rest: T) -> T {
+    let opening = -y_dot - v_rest;
+    if opening > T::zero() {
+        f_e - c_v * opening
+    } else {
+        f_e
     }
 }
 
 /// Stage 8: contact, contact loss ([`crate::detection`]) and the stiffness
-/// fit over the fingertip's travel since the onset.
+/// fit over the fingertip's travel since the onset. The detector is given
+/// F_e less the observer's speed error while the fingers open (S8,
+/// [`contact_evidence`]); the stiffness fit F_e itself.
 #[inline(always)]
 fn detect_contact<T: Real>(
     s: &mut EstimatorState<T>,
@@ -619,7 +664,7 @@ fn detect_contact<T: Real>(
     f: &Force<T>,
 ) {
     match s.contact.update_blended(
-        f.F_e,
+        f.evidence,
         x_f,
         a.dt,
         a.gains.fdot,
@@ -808,6 +853,39 @@ mod tests {
         }
     }
 
+    /// S8: while the fingers open, the detector is given F_e less
+    /// c_v (|ẏ| − v_rest), so the 1.0–1.3 N overshoot at the turn of a swing
+    /// open at 0.2 m/s (1.1 N of speed error) raises no contact, while a
+    /// hand's 3 N push does; closing (a grasp) and a still slider are given
+    /// F_e as it is.
+    #[test]
+    fn contact_evidence_discounts_the_speed_error_only_while_opening() {
+        let (prm, mut s, g) = setup();
+        let (c_v, v_rest) = (prm.stop.sigma_speed, prm.stop.v_rest);
+        assert_eq!(contact_evidence(1.3, 0.15, c_v, v_rest), 1.3);
+        assert_eq!(contact_evidence(1.3, 0.0, c_v, v_rest), 1.3);
+        // Opening within the velocity noise: still.
+        assert_eq!(contact_evidence(1.3, -0.9 * v_rest, c_v, v_rest), 1.3);
+        assert!((contact_evidence(1.3, -0.2, c_v, v_rest) - (1.3 - (0.2 - v_rest) * c_v)).abs() < 1e-12);
+        let i = input(101_325.0, 101_325.0, false, false);
+        let a = accepted(&i, &g);
+        let n = (prm.detect.debounce / 1e-3).ceil() as usize + 5;
+        let force = |f_e: f64, y_dot: f64| Force {
+            F_e: f_e,
+            F_e_sigma: 0.1,
+            at_stop: false,
+            evidence: contact_evidence(f_e, y_dot, c_v, v_rest),
+        };
+        for _ in 0..n {
+            detect_contact(&mut s, &prm, &a, 0.04, &force(1.3, -0.2));
+        }
+        assert!(!s.contact.contact, "an overshoot in a fast swing open raised contact");
+        for _ in 0..n {
+            detect_contact(&mut s, &prm, &a, 0.04, &force(3.0, -0.2));
+        }
+        assert!(s.contact.contact, "a 3 N push opening the fingers was not a contact");
+    }
+
     /// A force above μ_cd for longer than the debounce is a contact, and its
     /// onset starts the stiffness fit; `publish` keeps the output as the last
     /// valid one.
@@ -820,6 +898,7 @@ mod tests {
             F_e: 2.0 * prm.detect.mu_cd,
             F_e_sigma: 0.1,
             at_stop: false,
+            evidence: 2.0 * prm.detect.mu_cd,
         };
         let n = (prm.detect.debounce / 1e-3).ceil() as usize + 2;
         for _ in 0..n {

@@ -105,7 +105,7 @@
 //! ```text
 //! resting:  ŷ in the band and |ẏ| ≤ v_rest for REST_TIME
 //! leaving:  resting, then ẏ away from the stop (−ẏ at the upper stop) > v_rest,     (S7)
-//!           with |F̂| > 2 √P (a held force that claims to have held the slider)
+//!           with F̂ ≠ 0 (a held force that claims to have held the slider)
 //!           ⇒ F_stop = 0 and F_ext > f_s ≥ F̂ (upper; mirrored at the lower stop):
 //!           F̂ is void;  F_e = min(0, f_obs),  σ_F² = R
 //! ```
@@ -302,10 +302,12 @@ impl<T: Real> StopMonitor<T> {
             self.rest = T::zero();
         }
         // Only a held force the leaving contradicts is void: one on the
-        // stop's side beyond 2 σ (S2's test), which claims that an external
-        // force held the slider there. A held 0 (the actuator drove the
-        // slider onto the stop and now pulls it off) is not contradicted.
-        let claims = self.force.abs() > c::<T>(2.0) * self.var.sqrt();
+        // stop's side, which claims that an external force held the slider
+        // there. A held 0 (S2 saw nothing push the slider here: the actuator
+        // drove it onto the stop and now pulls it off) is not contradicted.
+        // Not a 2 σ test: P grows while the force is held (S3), and a hand's
+        // −2.4 N held for 0.5 s has σ = 1.3 N by the release.
+        let claims = self.one_sided(self.force) != T::zero();
         if rested && away > p.v_rest && claims {
             self.left = true;
         } else if (in_band && away <= p.v_rest) || !self.at_stop {

@@ -134,6 +134,24 @@ def test_passive_squeeze_whole_run_within_the_force_bound(runs):
     assert e[outside].max() <= T["F_max"], float(e[outside].max())
 
 
+@pytest.mark.parametrize("name", ["passive_y0", "passive_y6"])
+def test_passive_release_raises_no_contact_and_is_followed(runs, name):
+    """Fig. 17: after the hand lets go of the squeeze the fingers swing open
+    and ring; nothing touches them until the push. No contact is raised in
+    that time (the observer's overshoot at the turn of the swing is within
+    its speed error, S8), and outside the onset-latency budget after the
+    release F_e stays within the issue's bound (at y = 6 mm the slider
+    leaves the upper stop from rest, which voids the force held there, S7)."""
+    sc, r, _ = runs(name)
+    release, push = sc.phases[0][2], sc.phases[1][1]
+    w = (r.t >= release) & (r.t < push)
+    assert not r["est.contact"][w].any()
+    assert M.false_contacts(r) == 0
+    e = np.abs(r["est.F_e"] - M.mean_finger_force(r))
+    after = (r.t >= release + T["onset_latency"]) & (r.t < push)
+    assert e[after].max() <= T["F_max"], (float(e[after].max()), float(r.t[after][np.argmax(e[after])]))
+
+
 @pytest.mark.parametrize("name,profile", [("contact_loss", "runs"), ("grasp_cycles", "runs"),
                                           ("spring_force", "runs"), ("force_control", "runs")])
 def test_whole_run_force_error(request, name, profile):
