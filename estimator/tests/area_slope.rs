@@ -57,7 +57,16 @@ fn with_no_slope_every_output_is_bit_identical_to_the_constant_area() {
 /// new tube stage is skipped at its defaults (`actuator.C_tube` =
 /// `actuator.tau_line` = 0), so what this test proves, a slope of 0 giving
 /// the constant area's outputs bit for bit, still holds.
-const RECORDED_BEFORE_THE_SLOPE: u64 = 0xdf5c_f418_93c5_8dc3;
+///
+/// Re-recorded again (was 0xdf5c_f418_93c5_8dc3) when the contact decision
+/// came to be given F_e less the observer's speed error while the fingers
+/// open (S8, `contact_evidence` in estimator/src/step.rs): that input
+/// feeds the detection alone, so it can move which samples carry `contact`
+/// and `contact_lost`, and with them the stiffness fit. With S8's input replaced by F_e
+/// itself the old fingerprint is reproduced to the bit (checked when it was
+/// re-recorded), so y, y_dot, θ, x_f, F_e and F_e_sigma are unchanged and
+/// what this test proves still holds.
+const RECORDED_BEFORE_THE_SLOPE: u64 = 0x68dc_2362_8e77_0018;
 
 /// A static held grasp at y_hold: P2 from Boyle (Eq. 20), P1 above what the
 /// spring needs, valves closed. Returns the mean F_e over the last 0.5 s of 2 s.
