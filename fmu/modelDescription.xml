@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="Mechanoreception" guid="{bcbd6a12-1cf6-51ae-9d2d-1bafd4443832}" description="Pressure-only proprioception and contact sensing for an antagonistic-bellows soft gripper" author="mechanoreception project" version="0.1.0" generationTool="mechanoreception-fmu 0.1.0 (Rust fmi2 layer)" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="Mechanoreception" guid="{884c3489-7720-5d26-813f-2fe18bd2be3b}" description="Pressure-only proprioception and contact sensing for an antagonistic-bellows soft gripper" author="mechanoreception project" version="0.1.0" generationTool="mechanoreception-fmu 0.1.0 (Rust fmi2 layer)" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="Mechanoreception" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="Pa">
@@ -361,6 +361,9 @@
     </ScalarVariable>
     <ScalarVariable name="stop.sigma_speed" valueReference="1005" description="At an end stop, the observer&apos;s error per m/s of slider speed (friction it does not model): its estimate is weighted by it there" causality="parameter" variability="tunable">
       <Real unit="N.s/m" min="0" start="6"/>
+    </ScalarVariable>
+    <ScalarVariable name="stop.v_rest" valueReference="1006" description="Speed below which a slider in the stop&apos;s band rests on the stop; leaving from rest faster than this voids the estimate held there" causality="parameter" variability="tunable">
+      <Real unit="m/s" displayUnit="mm/s" min="0" start="0.01"/>
     </ScalarVariable>
     <ScalarVariable name="faults.stuck_readings" valueReference="900" description="A reading equal to this many readings before it is a stuck sensor or a dropout (0 = off; needs a sensor whose noise exceeds its resolution)" causality="parameter" variability="tunable">
       <Real min="0" start="0"/>

@@ -50,7 +50,13 @@ pub const MECH_SPRING_ANALYTIC: i32 = 1;
 pub const MECH_SPRING_ODD_POLYNOMIAL: i32 = 2;
 
 /// Words (8 bytes each) of mech_estimator_storage: room for either estimator with headroom.
-pub const MECH_ESTIMATOR_STORAGE_WORDS: usize = 272;
+///
+/// 304 words (2432 B) since the f64 estimator grew to 2184 B with the
+/// tube's constants, the contact logic's hold point (D1) and the stop's
+/// rest timer (S7): a compile-time check below refuses a build that
+/// outgrows it, and the headroom keeps the next few fields from changing
+/// the C ABI again.
+pub const MECH_ESTIMATOR_STORAGE_WORDS: usize = 304;
 
 /// Static storage for one estimator (f64 or f32), so that a controller can
 /// write `static mech_estimator_storage est;` and call

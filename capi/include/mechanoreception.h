@@ -33,8 +33,14 @@
 
 /**
  * Words (8 bytes each) of mech_estimator_storage: room for either estimator with headroom.
+ *
+ * 304 words (2432 B) since the f64 estimator grew to 2184 B with the
+ * tube's constants, the contact logic's hold point (D1) and the stop's
+ * rest timer (S7): a compile-time check below refuses a build that
+ * outgrows it, and the headroom keeps the next few fields from changing
+ * the C ABI again.
  */
-#define MECH_ESTIMATOR_STORAGE_WORDS 272
+#define MECH_ESTIMATOR_STORAGE_WORDS 304
 
 /**
  * Status returned by every `mech_*` function that can fail (as `int`).
@@ -409,6 +415,10 @@ typedef struct mech_stop_params {
    * At an end stop, the observer's error per m/s of slider speed (friction it does not model): its estimate is weighted by it there, N.s/m.
    */
   double sigma_speed;
+  /**
+   * Speed below which a slider in the stop's band rests on the stop; leaving from rest faster than this voids the estimate held there, m/s.
+   */
+  double v_rest;
 } mech_stop_params;
 
 /**

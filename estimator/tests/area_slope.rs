@@ -58,14 +58,22 @@ fn with_no_slope_every_output_is_bit_identical_to_the_constant_area() {
 /// `actuator.tau_line` = 0), so what this test proves, a slope of 0 giving
 /// the constant area's outputs bit for bit, still holds.
 ///
-/// Re-recorded again (was 0xdf5c_f418_93c5_8dc3) when a loss came to need
-/// the fingertip past the place the touch held it (`detect.loss_hold_tau`,
-/// D1 in `detection`): this grasp's 3 N force holds the fingers 10 mm open
-/// for 0.4 s, and its removal is now flagged 2 samples later (1.008 s
-/// instead of 1.006 s), the stiffness fit running on for those 2 samples.
-/// With D1 switched off in the code the old fingerprint came back, so
-/// nothing but the detection moved.
-const RECORDED_BEFORE_THE_SLOPE: u64 = 0x7010_46fd_4673_1542;
+/// Re-recorded again (was 0xdf5c_f418_93c5_8dc3) for two changes of the
+/// detection alone:
+/// - a loss came to need the fingertip past the place the touch held it
+///   (`detect.loss_hold_tau`, D1 in `detection`): this grasp's 3 N force
+///   holds the fingers 10 mm open for 0.4 s, and on its own D1 flags the
+///   removal 2 samples later (0x7010_46fd_4673_1542);
+/// - the contact decision came to be given F_e less the observer's speed
+///   error while the fingers open (S8, `contact_evidence` in
+///   estimator/src/step.rs): on its own and with D1 it gives the value
+///   below (D1 then moves nothing here).
+///
+/// With D1 switched off (τ_h = 0) and S8's input replaced by F_e itself the
+/// old fingerprint comes back to the bit (checked at the merge of both), so
+/// y, y_dot, θ, x_f, F_e and F_e_sigma are unchanged and what this test
+/// proves still holds.
+const RECORDED_BEFORE_THE_SLOPE: u64 = 0x68dc_2362_8e77_0018;
 
 /// A static held grasp at y_hold: P2 from Boyle (Eq. 20), P1 above what the
 /// spring needs, valves closed. Returns the mean F_e over the last 0.5 s of 2 s.

@@ -160,13 +160,18 @@ away from zero, so a fast force rise is followed without the noise of a fast fix
 the 1-sigma uncertainty of F_e: observer.sigma_model, the sensor noise through the observer at its \
 present gain, and the lag of a transient not yet caught up; on the simulated gripper the true force \
 lies within +-2 F_e_sigma 93.8-99.6 % of each whole grasp run. While y is within stop.band of \
-stop.y_min or stop.y_max, and for stop.hold after it last was (the bounces), at_stop is true: the \
-stop's force is not an object's: F_e is 0 during the impact and the bounces; once the slider rests on \
-the stop, F_e is the bound that a stop, which pushes but never pulls, leaves for the external force (at \
-most 0 at the upper stop, so a hand squeezing the fingers shut still shows; at least 0 at the lower). \
-The observer restarts from 0 when the slider leaves the stop, contact is not declared, and reaching a \
-stop during a contact ends it, as a contact loss when the exhaust valve is closed (the fingers closed \
-through where the object was).
+stop.y_min or stop.y_max, and for stop.hold after it last was (the bounces), at_stop is true and the \
+stop's force is not reported as an object's: F_e is the external force alone, held from the estimate \
+before the arrival (its F_e_sigma growing by stop.drift per second), changed only by evidence beyond the \
+observer's error, which grows with speed (stop.sigma_speed), and never past the side a stop leaves open \
+(at most 0 at the upper stop, so a hand squeezing the fingers shut shows; at least 0 at the lower). A \
+slider that leaves the stop after resting on it (speed below stop.v_rest) voids a held force, which the \
+stop carried, and F_e is the observer's again. Contact is not declared at a stop; reaching the closing \
+stop (stop.y_max) during a contact ends it, as a contact loss when the exhaust valve is closed (the \
+fingers closed through where the object was); at the opening stop the touch that forces the fingers \
+open goes on. While the fingers open fast, the contact decision takes F_e less the observer's speed \
+error (stop.sigma_speed times the speed beyond stop.v_rest), and a contact loss needs the fingertip past \
+the place where the touch held it (detect.loss_hold_tau).
 
 Inputs are held constant over a communication step. Inside fmi2DoStep the estimator runs at its \
 fixed period observer.dt: a step of any length runs the whole periods that fall into it and carries \

@@ -120,9 +120,10 @@ def test_passive_squeeze_onto_the_stop(runs):
     assert np.all(r["est.F_e"][stop & (r["est.y"] > 0.0)] <= 0.0)
 
 
-@pytest.mark.xfail(strict=True, reason="measured 2026-12-18: 2.96 N 15 ms after the hand lets go (the slider "
-                   "leaves the stop at 0.3 m/s, where the observer's friction error keeps the held -3 N) and "
-                   "2.37 N in the flight after a bounce (target 1.5 N, not met)")
+@pytest.mark.xfail(strict=True, reason="measured 2026-12-18, after S7 (leaving the stop from rest voids the held "
+                   "-3 N, which used to stay 50 ms after the hand let go, 2.96 N 15 ms after it): 2.35 N at "
+                   "t = 2.043 s, in the flight after the first bounce of the squeeze onto the stop, where the "
+                   "velocity filter still carries the impact (target 1.5 N, not met)")
 def test_passive_squeeze_whole_run_within_the_force_bound(runs):
     """The same run: |F_e error| within the issue's F_e bound over the whole
     run outside the onset-latency budget after each step of the hand's
@@ -131,6 +132,24 @@ def test_passive_squeeze_whole_run_within_the_force_bound(runs):
     e = np.abs(r["est.F_e"] - M.mean_finger_force(r))
     outside = ~after_losses(r, hand_steps(sc), T["onset_latency"])
     assert e[outside].max() <= T["F_max"], float(e[outside].max())
+
+
+@pytest.mark.parametrize("name", ["passive_y0", "passive_y6"])
+def test_passive_release_raises_no_contact_and_is_followed(runs, name):
+    """Fig. 17: after the hand lets go of the squeeze the fingers swing open
+    and ring; nothing touches them until the push. No contact is raised in
+    that time (the observer's overshoot at the turn of the swing is within
+    its speed error, S8), and outside the onset-latency budget after the
+    release F_e stays within the issue's bound (at y = 6 mm the slider
+    leaves the upper stop from rest, which voids the force held there, S7)."""
+    sc, r, _ = runs(name)
+    release, push = sc.phases[0][2], sc.phases[1][1]
+    w = (r.t >= release) & (r.t < push)
+    assert not r["est.contact"][w].any()
+    assert M.false_contacts(r) == 0
+    e = np.abs(r["est.F_e"] - M.mean_finger_force(r))
+    after = (r.t >= release + T["onset_latency"]) & (r.t < push)
+    assert e[after].max() <= T["F_max"], (float(e[after].max()), float(r.t[after][np.argmax(e[after])]))
 
 
 @pytest.mark.parametrize("name,profile", [("contact_loss", "runs"), ("grasp_cycles", "runs"),
