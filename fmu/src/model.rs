@@ -159,7 +159,7 @@ observer's mean innovation (and the velocity filter's) is more than observer.n_s
 away from zero, so a fast force rise is followed without the noise of a fast fixed gain. F_e_sigma is \
 the 1-sigma uncertainty of F_e: observer.sigma_model, the sensor noise through the observer at its \
 present gain, and the lag of a transient not yet caught up; on the simulated gripper the true force \
-lies within +-2 F_e_sigma 93.8-99.6 % of each whole grasp run. While y is within stop.band of \
+lies within +-2 F_e_sigma 92.7-99.0 % of each whole run with an object. While y is within stop.band of \
 stop.y_min or stop.y_max, and for stop.hold after it last was (the bounces), at_stop is true and the \
 stop's force is not reported as an object's: F_e is the external force alone, held from the estimate \
 before the arrival (its F_e_sigma growing by stop.drift per second), changed only by evidence beyond the \
