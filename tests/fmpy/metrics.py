@@ -247,16 +247,14 @@ def false_contacts(r: Result, window: float = FALSE_CONTACT_WINDOW) -> int:
 DETECTABLE_FORCE = 1.0
 
 
-def onset_latencies(r: Result, limit: float = LATENCY_LIMIT, min_force: float = DETECTABLE_FORCE) -> list[float]:
-    """For each true contact whose mean finger force reaches ``min_force``,
-    the time from that crossing to the first estimated contact since the
-    touch began (negative if the estimate saw it first; inf if not within
-    limit after the crossing). Timing from the crossing, not the first
-    touch, keeps a slow squeeze's rise time out of the detector's latency."""
+def _onsets(r: Result, limit: float, min_force: float):
+    """For each true contact whose mean finger force reaches ``min_force``:
+    the index where it crosses it, and the index of the first estimated
+    contact since the touch began (None if not within limit after the
+    crossing)."""
     est = r["est.contact"].astype(bool)
     force = mean_finger_force(r)
     ends = falling_edges(r["true_contact"])
-    out = []
     for i in rising_edges(r["true_contact"]):
         later_ends = ends[ends > i]
         j = int(later_ends[0]) if len(later_ends) else len(r.t)
@@ -266,8 +264,16 @@ def onset_latencies(r: Result, limit: float = LATENCY_LIMIT, min_force: float = 
         c = i + int(above[0])
         stop = int(np.searchsorted(r.t, r.t[c] + limit, side="left"))
         seen = np.flatnonzero(est[i:stop])
-        out.append(float(r.t[i + seen[0]] - r.t[c]) if len(seen) else float("inf"))
-    return out
+        yield c, (i + int(seen[0]) if len(seen) else None)
+
+
+def onset_latencies(r: Result, limit: float = LATENCY_LIMIT, min_force: float = DETECTABLE_FORCE) -> list[float]:
+    """For each true contact whose mean finger force reaches ``min_force``,
+    the time from that crossing to the first estimated contact since the
+    touch began (negative if the estimate saw it first; inf if not within
+    limit after the crossing). Timing from the crossing, not the first
+    touch, keeps a slow squeeze's rise time out of the detector's latency."""
+    return [float("inf") if k is None else float(r.t[k] - r.t[c]) for c, k in _onsets(r, limit, min_force)]
 
 
 def onset_force_rises(r: Result, limit: float = LATENCY_LIMIT, min_force: float = DETECTABLE_FORCE) -> list[float]:
@@ -280,24 +286,9 @@ def onset_force_rises(r: Result, limit: float = LATENCY_LIMIT, min_force: float 
     the estimate's force error over the force's rate of rise (at 2 N/s a
     0.03 N error is 15 ms), so a long latency there costs little force; a
     short one at an impact that rises 3 N in 5 ms costs much."""
-    est = r["est.contact"].astype(bool)
     force = mean_finger_force(r)
-    ends = falling_edges(r["true_contact"])
-    out = []
-    for i in rising_edges(r["true_contact"]):
-        later_ends = ends[ends > i]
-        j = int(later_ends[0]) if len(later_ends) else len(r.t)
-        above = np.flatnonzero(force[i:j] >= min_force)
-        if not len(above):
-            continue
-        c = i + int(above[0])
-        stop = int(np.searchsorted(r.t, r.t[c] + limit, side="left"))
-        seen = np.flatnonzero(est[i:stop])
-        if not len(seen):
-            out.append(float("inf"))
-        else:
-            out.append(float(force[max(i + int(seen[0]), c)] - force[c]))
-    return out
+    return [float("inf") if k is None else float(force[max(k, c)] - force[c])
+            for c, k in _onsets(r, limit, min_force)]
 
 
 def loss_latencies(r: Result, loss_times, limit: float = LATENCY_LIMIT) -> list[float]:
