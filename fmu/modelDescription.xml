@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="Mechanoreception" guid="{884c3489-7720-5d26-813f-2fe18bd2be3b}" description="Pressure-only proprioception and contact sensing for an antagonistic-bellows soft gripper" author="mechanoreception project" version="0.1.0" generationTool="mechanoreception-fmu 0.1.0 (Rust fmi2 layer)" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="Mechanoreception" guid="{74ec1902-9f22-5a33-a105-21ce5806f6e9}" description="Pressure-only proprioception and contact sensing for an antagonistic-bellows soft gripper" author="mechanoreception project" version="0.1.0" generationTool="mechanoreception-fmu 0.1.0 (Rust fmi2 layer)" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="Mechanoreception" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="Pa">
@@ -113,7 +113,7 @@
     <ScalarVariable name="stiffness" valueReference="15" description="Object stiffness per finger since contact onset" causality="output" variability="continuous">
       <Real unit="N/m" displayUnit="N/mm"/>
     </ScalarVariable>
-    <ScalarVariable name="contact" valueReference="16" description="Contact established (debounced F_e &gt; detect.mu_cd)" causality="output" variability="discrete">
+    <ScalarVariable name="contact" valueReference="16" description="Contact established (debounced F_e &gt; detect.mu_cd, detect.onset_sigmas times F_e_sigma above zero at the onset)" causality="output" variability="discrete">
       <Boolean/>
     </ScalarVariable>
     <ScalarVariable name="contact_lost" valueReference="17" description="Contact loss latched (dF_e/dt &lt; detect.mu_cld)" causality="output" variability="discrete">
@@ -328,6 +328,9 @@
     </ScalarVariable>
     <ScalarVariable name="detect.loss_hold_tau" valueReference="710" description="Contact loss also needs the fingertip closed past where the touch holds the fingers: that place follows the tip inward at once and outward through this lag (the ringing&apos;s swings move it little)" causality="parameter" variability="tunable">
       <Real unit="s" displayUnit="ms" min="0" start="0.15"/>
+    </ScalarVariable>
+    <ScalarVariable name="detect.onset_sigmas" valueReference="711" description="Contact onset also needs F_e this many F_e_sigma above zero (an estimate the estimator cannot tell from no force is not a contact; 0 switches the check off)" causality="parameter" variability="tunable">
+      <Real min="0" start="2"/>
     </ScalarVariable>
     <ScalarVariable name="passive.leak_threshold" valueReference="800" description="Displacement disagreement |y1 - y2| that counts towards a leak" causality="parameter" variability="tunable">
       <Real unit="m" displayUnit="mm" min="0" start="0.001"/>

@@ -81,6 +81,9 @@ def parser() -> argparse.ArgumentParser:
     ap.add_argument("--set", action="append", default=[], metavar="NAME=VALUE", type=_assignment,
                     help="set a plant parameter on every unit after its draw, e.g. sensor.noise_std=200 "
                          "(repeatable; SI units)")
+    ap.add_argument("--estimator-set", action="append", default=[], metavar="NAME=VALUE", type=_assignment,
+                    help="set an estimator parameter in every scenario of every unit, e.g. "
+                         "detect.onset_sigmas=0 (repeatable; SI units; after the scenario's own settings)")
     ap.add_argument("--keep-unit-files", action="store_true",
                     help="keep each unit's calibration CSVs, plots and baked FMU under OUT/units")
     ap.add_argument("--no-plots", action="store_true", help="skip the PNGs and the worst unit's re-run")
@@ -114,6 +117,7 @@ def _run(args) -> int:
     out = args.out.resolve()
     out.mkdir(parents=True, exist_ok=True)
     cfg = Config(seed=args.seed, master=master, scenarios=tuple(args.scenario), overrides=tuple(args.set),
+                 estimator_overrides=tuple(args.estimator_set),
                  work=str(out / "units") if args.keep_unit_files else "")
     for f in (cfg.plant_fmu, cfg.estimator_fmu):
         if not pathlib.Path(f).is_file():

@@ -37,6 +37,7 @@ class Config:
     master: str = "rust"
     scenarios: tuple = ()        # names to run (empty: the whole suite)
     overrides: tuple = ()        # (name, value) set on every unit after its draw (a profile, a what-if)
+    estimator_overrides: tuple = ()  # (name, value) set on the estimator in every scenario, after the scenario's own
 
 def plant_nominal(plant_fmu: str) -> dict:
     """Start values of the plant's parameters, by name."""
@@ -56,9 +57,20 @@ def unit_params(cfg: Config, index: int) -> dict:
         unit[name] = value
     return unit
 
+def estimator_parameters(estimator_fmu: str) -> set:
+    """Names of the estimator FMU's parameters (what ``--estimator-set`` may set)."""
+    return {v.name for v in read_model_description(estimator_fmu).modelVariables if v.causality == "parameter"}
+
 def specs(cfg: Config) -> list:
     names = {v.name for v in read_model_description(cfg.plant_fmu).modelVariables}
     suite = SC.suite(names)
+    if cfg.estimator_overrides:
+        known = estimator_parameters(cfg.estimator_fmu)
+        for name, _ in cfg.estimator_overrides:
+            if name not in known:
+                raise ValueError(f"--estimator-set {name}: Mechanoreception.fmu has no parameter '{name}'")
+        for spec in suite:
+            spec.estimator_params = {**spec.estimator_params, **dict(cfg.estimator_overrides)}
     if cfg.scenarios:
         known = {s.name for s in suite}
         bad = [n for n in cfg.scenarios if n not in known]

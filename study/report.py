@@ -101,6 +101,16 @@ def _fmt(x, scale):
     return f"{v:.3g}" if abs(v) < 1000 else f"{v:.0f}"
 
 
+def _settings(cfg) -> list:
+    """The report's line on what the study changed from the defaults (none: no line)."""
+    parts = []
+    for what, pairs in (("plant parameters set on every unit after its draw (`--set`)", cfg.overrides),
+                        ("estimator parameters set in every run (`--estimator-set`)", cfg.estimator_overrides)):
+        if pairs:
+            parts.append(what + ": " + ", ".join(f"`{n}` = {v:g}" for n, v in pairs))
+    return ["Changed from the defaults: " + "; ".join(parts) + ".", ""] if parts else []
+
+
 def markdown(res, cfg, nominal: dict, worst: tuple | None, timing: dict) -> str:
     rows = res.rows
     units = per_unit(rows)
@@ -112,6 +122,7 @@ def markdown(res, cfg, nominal: dict, worst: tuple | None, timing: dict) -> str:
              "`mechano calibrate`, baked with `fmu-build --calibration` and scored over whole runs "
              "(no settle windows) against GripperPlant's ground truth. Master: "
              f"{cfg.master}; {res.workers} worker(s); {res.wall:.1f} s wall.", "",
+             *_settings(cfg),
              "## Population, over the whole scenario suite", "",
              "Per unit the worst figure of any scenario (false contacts and false contact losses: per hour "
              "over all runs; "

@@ -359,6 +359,10 @@ typedef struct mech_detect_params {
    * Contact loss also needs the fingertip closed past where the touch holds the fingers: that place follows the tip inward at once and outward through this lag (the ringing's swings move it little), s.
    */
   double loss_hold_tau;
+  /**
+   * Contact onset also needs F_e this many F_e_sigma above zero (an estimate the estimator cannot tell from no force is not a contact; 0 switches the check off).
+   */
+  double onset_sigmas;
 } mech_detect_params;
 
 /**

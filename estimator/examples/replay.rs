@@ -67,6 +67,7 @@ fn main() {
                 "debounce" => p.detect.debounce = x,
                 "mu_cld" => p.detect.mu_cld = x,
                 "tau_fdot" => p.detect.tau_fdot = x,
+                "onset_sigmas" => p.detect.onset_sigmas = x,
                 _ => panic!("unknown {k}"),
             }
         }

@@ -46,6 +46,22 @@
 //!   hold at once: x_h has long settled there. A push that held the
 //!   fingers open ends as a loss too (the fingers close back past where it
 //!   held them), as the end of any touch with the exhaust closed.
+//! - An onset the estimate can prove (D2): F_e must also stand
+//!   `onset_sigmas` (k) of its own 1-σ uncertainty σ_F (the `F_e_sigma`
+//!   output) above zero:
+//!
+//!   ```text
+//!   onset needs F_e > μ_cd and F_e ≥ k σ_F, for `debounce`              (D2)
+//!   ```
+//!
+//!   μ_cd is fixed, but the observer's error is not: it grows with the
+//!   slider's speed and while the gain scheduler has not caught up with a
+//!   transient, and σ_F says so. In the 200-unit tolerance study two
+//!   estimates crossed μ_cd with nothing touching the fingers (a free
+//!   movement's fast swing, a thermal step of the passive chamber), each
+//!   while σ_F was more than half of F_e; a grasp's force is clear of 2σ
+//!   as it crosses μ_cd. The check makes an onset wait for the evidence,
+//!   never a release or a loss.
 //! - End stops ([`crate::stop`]): reaching the closing stop (`stop.y_max`)
 //!   during a contact ends it, as a loss with the exhaust closed (the
 //!   fingers closed through the place where the object was), else as a
@@ -167,7 +183,7 @@ impl<T: Real> ContactDetector<T> {
         p: &DetectParams<T>,
     ) -> ContactEvent {
         let blend = fdot_blend(dt, p.tau_fdot);
-        self.update_blended(f_e, T::zero() / T::zero(), dt, blend, exhaust_open, EndStop::Clear, p)
+        self.update_blended(f_e, T::zero(), T::zero() / T::zero(), dt, blend, exhaust_open, EndStop::Clear, p)
     }
 
     /// [`ContactDetector::update`] with the Ḟ_e low-pass weight
@@ -176,10 +192,13 @@ impl<T: Real> ContactDetector<T> {
     /// at ([`crate::stop`]): at either, no onset; at the closing one a
     /// contact ends (a loss with the exhaust closed, else a release). `x_f`:
     /// the fingertip, m (NaN: not known, no travel check and no (D1)).
+    /// `f_sigma`: the 1-σ uncertainty of `f_e`, N, for (D2) (0: the force
+    /// is taken as exact; NaN: no onset).
     #[allow(clippy::too_many_arguments)]
     pub fn update_blended(
         &mut self,
         f_e: T,
+        f_sigma: T,
         x_f: T,
         dt: T,
         fdot_weight: T,
@@ -269,7 +288,9 @@ impl<T: Real> ContactDetector<T> {
             if self.disarmed && f_e < off {
                 self.disarmed = false;
             }
-            if !self.disarmed && !at_stop && f_e > p.mu_cd {
+            // (D2): a NaN σ compares as unordered, and no onset is declared.
+            let proven = f_e >= p.onset_sigmas * f_sigma;
+            if !self.disarmed && !at_stop && f_e > p.mu_cd && proven {
                 self.timer += dt;
                 if lasted(self.timer, p.debounce, dt) {
                     self.in_contact = T::zero();
@@ -552,13 +573,13 @@ mod tests {
         let run = |closing: f64| {
             let mut d = ContactDetector::<f64>::default();
             for _ in 0..200 {
-                d.update_blended(3.0, 0.017, DT, w, false, EndStop::Clear, &p);
+                d.update_blended(3.0, 0.0, 0.017, DT, w, false, EndStop::Clear, &p);
             }
             assert!(d.contact);
             // The force falls through a 10 ms lag; the tip closes at `closing` m/s.
             (1..=40).find(|&k| {
                 let (f, x) = (3.0 * (-(k as f64) * DT * 100.0).exp(), 0.017 - closing * k as f64 * DT);
-                d.update_blended(f, x, DT, w, false, EndStop::Clear, &p) == ContactEvent::Lost
+                d.update_blended(f, 0.0, x, DT, w, false, EndStop::Clear, &p) == ContactEvent::Lost
             })
         };
         // Released, the fingers close at 0.1 m/s: 0.5 mm after 5 ms.
@@ -574,7 +595,7 @@ mod tests {
         let w = fdot_blend(DT, p.tau_fdot);
         let mut lost = None;
         for (k, &(f, x)) in samples.iter().enumerate() {
-            if d.update_blended(f, x, DT, w, false, EndStop::Clear, p) == ContactEvent::Lost && lost.is_none() {
+            if d.update_blended(f, 0.0, x, DT, w, false, EndStop::Clear, p) == ContactEvent::Lost && lost.is_none() {
                 lost = Some(k + 1);
             }
         }
@@ -658,17 +679,17 @@ mod tests {
         let w = fdot_blend(DT, p.tau_fdot);
         let mut d = ContactDetector::<f64>::default();
         for _ in 0..10 {
-            d.update_blended(3.0, 0.040, DT, w, false, EndStop::Clear, &p);
+            d.update_blended(3.0, 0.0, 0.040, DT, w, false, EndStop::Clear, &p);
         }
         assert!(d.contact);
         for _ in 0..200 {
-            assert_eq!(d.update_blended(3.0, 0.052, DT, w, false, EndStop::Opening, &p), ContactEvent::None);
+            assert_eq!(d.update_blended(3.0, 0.0, 0.052, DT, w, false, EndStop::Opening, &p), ContactEvent::None);
         }
         assert!(d.contact && !d.contact_lost);
         // No onset at the opening stop either.
         let mut d = ContactDetector::<f64>::default();
         for _ in 0..200 {
-            assert_eq!(d.update_blended(3.0, 0.052, DT, w, false, EndStop::Opening, &p), ContactEvent::None);
+            assert_eq!(d.update_blended(3.0, 0.0, 0.052, DT, w, false, EndStop::Opening, &p), ContactEvent::None);
         }
         assert!(!d.contact);
     }
@@ -723,29 +744,59 @@ mod tests {
         let mut d = ContactDetector::<f64>::default();
         // A stop impact reported as 5 N: no contact however long it lasts.
         for _ in 0..200 {
-            assert_eq!(d.update_blended(5.0, f64::NAN, DT, w, false, EndStop::Closing, &p), ContactEvent::None);
+            assert_eq!(d.update_blended(5.0, 0.0, f64::NAN, DT, w, false, EndStop::Closing, &p), ContactEvent::None);
         }
         assert!(!d.contact);
         // Off the stop the same force is a contact after the debounce.
         let mut onset = None;
         for k in 1..=10 {
-            if d.update_blended(5.0, f64::NAN, DT, w, false, EndStop::Clear, &p) == ContactEvent::Onset {
+            if d.update_blended(5.0, 0.0, f64::NAN, DT, w, false, EndStop::Clear, &p) == ContactEvent::Onset {
                 onset = Some(k);
                 break;
             }
         }
         assert_eq!(onset, Some(2));
         // Reaching the stop during the contact, exhaust closed: a loss at once.
-        assert_eq!(d.update_blended(5.0, f64::NAN, DT, w, false, EndStop::Closing, &p), ContactEvent::Lost);
+        assert_eq!(d.update_blended(5.0, 0.0, f64::NAN, DT, w, false, EndStop::Closing, &p), ContactEvent::Lost);
         assert!(d.contact_lost && !d.contact);
         // The same with the exhaust open is a release.
         let mut d = ContactDetector::<f64>::default();
         for _ in 0..10 {
-            d.update_blended(5.0, f64::NAN, DT, w, true, EndStop::Clear, &p);
+            d.update_blended(5.0, 0.0, f64::NAN, DT, w, true, EndStop::Clear, &p);
         }
         assert!(d.contact);
-        assert_eq!(d.update_blended(5.0, f64::NAN, DT, w, true, EndStop::Closing, &p), ContactEvent::Release);
+        assert_eq!(d.update_blended(5.0, 0.0, f64::NAN, DT, w, true, EndStop::Closing, &p), ContactEvent::Release);
         assert!(!d.contact && !d.contact_lost);
+    }
+
+    /// (D2): 1.5 N is above μ_cd = 1 N, but with σ_F = 0.9 N it is within
+    /// 2σ of zero: no onset however long it lasts. The same force with
+    /// σ_F = 0.7 N (2σ = 1.4 N) is a contact after the debounce, as is any
+    /// σ with the check switched off; a contact in progress is not ended by
+    /// a σ that grows, and a NaN σ starts nothing.
+    #[test]
+    fn an_onset_needs_the_force_clear_of_its_uncertainty() {
+        let p = params();
+        assert_eq!(p.onset_sigmas, 2.0);
+        let w = fdot_blend(DT, p.tau_fdot);
+        let onset_at = |d: &mut ContactDetector<f64>, sigma: f64, p: &DetectParams<f64>| {
+            (1..=500).find(|_| {
+                d.update_blended(1.5, sigma, 0.03, DT, w, false, EndStop::Clear, p) == ContactEvent::Onset
+            })
+        };
+        let mut d = ContactDetector::<f64>::default();
+        assert_eq!(onset_at(&mut d, 0.9, &p), None);
+        assert!(!d.contact);
+        assert_eq!(onset_at(&mut d, f64::NAN, &p), None);
+        // The debounce starts when the force becomes clear of 2σ: 2 samples.
+        assert_eq!(onset_at(&mut d, 0.7, &p), Some(2));
+        for _ in 0..500 {
+            assert_eq!(d.update_blended(1.5, 5.0, 0.03, DT, w, false, EndStop::Clear, &p), ContactEvent::None);
+        }
+        assert!(d.contact);
+        let off = DetectParams { onset_sigmas: 0.0, ..p };
+        let mut d = ContactDetector::<f64>::default();
+        assert_eq!(onset_at(&mut d, 0.9, &off), Some(2));
     }
 
     /// Batch least squares of y = k x + b, computed independently of the RLS.

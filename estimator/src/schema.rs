@@ -431,6 +431,18 @@ macro_rules! for_each_param {
                 loss_hold_tau: Real = 0.15;
                     710, Tunable, "s", "ms", [non_negative], "Fig. 18",
                     "Contact loss also needs the fingertip closed past where the touch holds the fingers: that place follows the tip inward at once and outward through this lag (the ringing's swings move it little)";
+                /// (D2 in [`crate::detection`]). Default 2. Why: F_e_sigma is calibrated
+                /// (the true force lies within ±2σ of F_e 92.7–99.0 % of each whole run
+                /// with an object), so an estimate within 2σ of zero is one the
+                /// estimator itself cannot tell from no force. Above μ_cd that happens
+                /// only where the observer has not caught up: the two false contacts of
+                /// the 200-unit study (a free movement's fast swing, a thermal step)
+                /// were both within 2σ of zero when they fired; a grasp's onset is 2σ
+                /// clear of zero within a sample of crossing μ_cd. 0 switches the
+                /// check off.
+                onset_sigmas: Real = 2.0;
+                    711, Tunable, "", "", [non_negative], "",
+                    "Contact onset also needs F_e this many F_e_sigma above zero (an estimate the estimator cannot tell from no force is not a contact; 0 switches the check off)";
             }
             /// Passive-mode constants, SI units.
             ///

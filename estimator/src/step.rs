@@ -675,7 +675,8 @@ fn contact_evidence<T: Real>(f_e: T, y_dot: T, c_v: T, v_rest: T) -> T {
 /// Stage 8: contact, contact loss ([`crate::detection`]) and the stiffness
 /// fit over the fingertip's travel since the onset. The detector is given
 /// F_e less the observer's speed error while the fingers open (S8,
-/// [`contact_evidence`]); the stiffness fit F_e itself.
+/// [`contact_evidence`]) and F_e_sigma, which an onset must clear (D2);
+/// the stiffness fit F_e itself.
 #[inline(always)]
 fn detect_contact<T: Real>(
     s: &mut EstimatorState<T>,
@@ -694,6 +695,7 @@ fn detect_contact<T: Real>(
     };
     match s.contact.update_blended(
         f.evidence,
+        f.F_e_sigma,
         x_f,
         a.dt,
         a.gains.fdot,

@@ -170,8 +170,10 @@ stop carried, and F_e is the observer's again. Contact is not declared at a stop
 stop (stop.y_max) during a contact ends it, as a contact loss when the exhaust valve is closed (the \
 fingers closed through where the object was); at the opening stop the touch that forces the fingers \
 open goes on. While the fingers open fast, the contact decision takes F_e less the observer's speed \
-error (stop.sigma_speed times the speed beyond stop.v_rest), and a contact loss needs the fingertip past \
-the place where the touch held it (detect.loss_hold_tau).
+error (stop.sigma_speed times the speed beyond stop.v_rest); a contact onset also needs F_e to stand \
+detect.onset_sigmas times F_e_sigma above zero (a force the estimator cannot tell from none is not a \
+contact), and a contact loss needs the fingertip past the place where the touch held it \
+(detect.loss_hold_tau).
 
 Inputs are held constant over a communication step. Inside fmi2DoStep the estimator runs at its \
 fixed period observer.dt: a step of any length runs the whole periods that fall into it and carries \

@@ -161,7 +161,7 @@ estimator::for_each_param!(variable_table, [
     V::real_output("x_f", 13, |m| m.out.x_f).units("m", "mm").depends(NO_FEEDTHROUGH).describe("Right fingertip position (contour trace)"),
     V::real_output("F_e", 14, |m| m.out.F_e).unit("N").depends(NO_FEEDTHROUGH).describe("External contact force per finger from the momentum observer, Eq. 27-34"),
     V::real_output("stiffness", 15, |m| m.out.stiffness).units("N/m", "N/mm").depends(NO_FEEDTHROUGH).describe("Object stiffness per finger since contact onset"),
-    V::bool_output("contact", 16, |m| m.out.contact).depends(NO_FEEDTHROUGH).describe("Contact established (debounced F_e > detect.mu_cd)"),
+    V::bool_output("contact", 16, |m| m.out.contact).depends(NO_FEEDTHROUGH).describe("Contact established (debounced F_e > detect.mu_cd, detect.onset_sigmas times F_e_sigma above zero at the onset)"),
     V::bool_output("contact_lost", 17, |m| m.out.contact_lost).depends(NO_FEEDTHROUGH).describe("Contact loss latched (dF_e/dt < detect.mu_cld)"),
     V::bool_output("stiffness_valid", 18, |m| m.out.stiffness_valid).depends(NO_FEEDTHROUGH).describe("Compression since onset reached detect.min_travel"),
     V::bool_output("leak_suspected", 19, |m| m.out.leak_suspected).depends(NO_FEEDTHROUGH).describe("The two passive-mode displacement estimates disagree persistently"),

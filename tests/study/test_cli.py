@@ -42,6 +42,10 @@ def test_bad_usage_exits_2_naming_the_problem(tmp_path):
     assert out.returncode == 2 and "--units" in out.stderr   # argparse suggests the flag
     out = study_cmd("--units", "1", "--scenario", "no_such", "--out", str(tmp_path))
     assert out.returncode == 2 and "'no_such'" in out.stderr
+    out = study_cmd("--units", "1", "--estimator-set", "detect.no_such=1", "--out", str(tmp_path))
+    assert out.returncode == 2 and "Mechanoreception.fmu has no parameter 'detect.no_such'" in out.stderr
+    out = study_cmd("--units", "1", "--estimator-set", "detect.onset_sigmas", "--out", str(tmp_path))
+    assert out.returncode == 2 and "expected NAME=VALUE" in out.stderr
 
 
 def test_a_failed_run_exits_1_with_the_reason(tmp_path):
