@@ -54,14 +54,16 @@
 //!   onset needs F_e > μ_cd and F_e ≥ k σ_F, for `debounce`              (D2)
 //!   ```
 //!
-//!   μ_cd is fixed, but the observer's error is not: it grows with the
-//!   slider's speed and while the gain scheduler has not caught up with a
-//!   transient, and σ_F says so. In the 200-unit tolerance study two
-//!   estimates crossed μ_cd with nothing touching the fingers (a free
-//!   movement's fast swing, a thermal step of the passive chamber), each
-//!   while σ_F was more than half of F_e; a grasp's force is clear of 2σ
-//!   as it crosses μ_cd. The check makes an onset wait for the evidence,
-//!   never a release or a loss.
+//!   μ_cd is fixed, but the observer's error is not: it is largest at the
+//!   samples where the gain scheduler has raised the gain on a transient,
+//!   and σ_F says so. The only two false contacts of the 200-unit
+//!   tolerance study (unit 119's free movement at 6.092 s, unit 66's
+//!   thermal steps at 10.165 s) were one-sample jumps of the estimate from
+//!   −0.4 and −0.3 N to 1.48 and 1.27 N at such a sample, where σ_F was
+//!   1.63 and 1.46 N; the sample after it (1.32 and 1.04 N, σ_F 0.08 N)
+//!   completed the 2 ms debounce, and the estimate was below μ_cd again
+//!   one sample later. The check makes an onset wait for evidence, never a
+//!   release or a loss.
 //! - End stops ([`crate::stop`]): reaching the closing stop (`stop.y_max`)
 //!   during a contact ends it, as a loss with the exhaust closed (the
 //!   fingers closed through the place where the object was), else as a

@@ -434,12 +434,12 @@ macro_rules! for_each_param {
                 /// (D2 in [`crate::detection`]). Default 2. Why: F_e_sigma is calibrated
                 /// (the true force lies within ±2σ of F_e 92.7–99.0 % of each whole run
                 /// with an object), so an estimate within 2σ of zero is one the
-                /// estimator itself cannot tell from no force. Above μ_cd that happens
-                /// only where the observer has not caught up: the two false contacts of
-                /// the 200-unit study (a free movement's fast swing, a thermal step)
-                /// were both within 2σ of zero when they fired; a grasp's onset is 2σ
-                /// clear of zero within a sample of crossing μ_cd. 0 switches the
-                /// check off.
+                /// estimator itself cannot tell from no force. The 200-unit study's only
+                /// two false contacts were such estimates (one-sample jumps to 1.3–1.5 N
+                /// with σ 1.5–1.6 N); with 2 it has none. The cost, on the same 200 units'
+                /// 1000 grasp runs against 0: 169 onsets later by 1–5 ms (mean 0.3 ms),
+                /// none earlier, the spring impact's median onset latency 8 → 10 ms, the
+                /// sponges' unchanged. 0 switches the check off.
                 onset_sigmas: Real = 2.0;
                     711, Tunable, "", "", [non_negative], "",
                     "Contact onset also needs F_e this many F_e_sigma above zero (an estimate the estimator cannot tell from no force is not a contact; 0 switches the check off)";
