@@ -104,8 +104,11 @@ def _fmt(x, scale):
 def _settings(cfg) -> list:
     """The report's line on what the study changed from the defaults (none: no line)."""
     parts = []
-    for what, pairs in (("plant parameters set on every unit after its draw (`--set`)", cfg.overrides),
-                        ("estimator parameters set in every run (`--estimator-set`)", cfg.estimator_overrides)):
+    # A report made from a bare namespace (the tests', a notebook's) has neither.
+    for what, pairs in (("plant parameters set on every unit after its draw (`--set`)",
+                         getattr(cfg, "overrides", ())),
+                        ("estimator parameters set in every run (`--estimator-set`)",
+                         getattr(cfg, "estimator_overrides", ()))):
         if pairs:
             parts.append(what + ": " + ", ".join(f"`{n}` = {v:g}" for n, v in pairs))
     return ["Changed from the defaults: " + "; ".join(parts) + ".", ""] if parts else []

@@ -39,3 +39,17 @@ def test_the_report_shows_false_losses_by_unit_pooled_and_by_scenario():
     # By scenario: per-run median / p95 / worst, then the sum over units.
     assert "| passive | 0 / 0 / 0 | 0 | 1 / 1 / 1 | 1 |" in text
     assert "| grasp | 2 / 2 / 2 | 2 | 0 / 0 / 0 | 0 |" in text
+
+
+def test_the_report_says_what_the_study_changed_from_the_defaults():
+    """--set and --estimator-set change what the figures mean: the report
+    names each setting and its value, and says nothing when there is none."""
+    from study.pipeline import Config
+    units = [SimpleNamespace(index=i, calibration="ok", params={}) for i in (0, 1)]
+    res = SimpleNamespace(rows=rows(), units=units, workers=1, wall=1.0)
+    plain = R.markdown(res, Config(), {}, None, {})
+    assert "Changed from the defaults" not in plain
+    changed = R.markdown(res, Config(overrides=(("sensor.noise_std", 200.0),),
+                                     estimator_overrides=(("detect.onset_sigmas", 0.0),)), {}, None, {})
+    assert "`sensor.noise_std` = 200" in changed and "(`--set`)" in changed
+    assert "`detect.onset_sigmas` = 0" in changed and "(`--estimator-set`)" in changed
