@@ -559,6 +559,16 @@ fn run_peer(batches: usize, rust: &[(f64, f64)]) -> Result<PeerResult, String> {
 
 // ---------------------------------------------------------------------------
 
+/// The 1-minute load average from /proc/loadavg, or "unknown" where there is
+/// none: timings on a shared machine mean little without it (a quiet machine
+/// and a loaded one gave 1.54 x and 1.2-1.8 x for the same build).
+fn load_average() -> String {
+    std::fs::read_to_string("/proc/loadavg")
+        .ok()
+        .and_then(|t| t.split_whitespace().next().map(str::to_owned))
+        .unwrap_or_else(|| "unknown".into())
+}
+
 fn main() {
     let args: Vec<String> = std::env::args().collect();
     if let Some(i) = args.iter().position(|a| a == "--callgrind-loop") {
@@ -577,6 +587,7 @@ fn main() {
     }
     let batches = if quick { 5 } else { 400 };
     let cg_steps = if quick { 1_000 } else { 10_000 };
+    let load_before = load_average();
 
     let data = load_recording();
     let d32: Vec<Input<f32>> = data.iter().map(Input::cast).collect();
@@ -781,8 +792,10 @@ fn main() {
     r.push_str("# Estimator benchmark\n\n");
     r.push_str(&format!(
         "Mode: {mode}. Input: `capi/examples/data/grasp.csv`, {n} samples at 1 kHz, replayed {batches} times per figure; \
-         figures are medians over the replays of ns per sample. Machine: {} cores visible, shared.\n\n",
-        std::thread::available_parallelism().map(|n| n.get()).unwrap_or(0)
+         figures are medians over the replays of ns per sample. Machine: {} cores visible, shared; \
+         load average (1 min) {load_before} at the start, {} at the end.\n\n",
+        std::thread::available_parallelism().map(|n| n.get()).unwrap_or(0),
+        load_average()
     ));
     r.push_str("| figure | value | target |\n| --- | --- | --- |\n");
     r.push_str(&format!(

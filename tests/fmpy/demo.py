@@ -78,6 +78,29 @@ def plot(r: Result, title: str, path: pathlib.Path):
     plt.close(fig)
 
 
+#: Written by `bash scripts/bench.sh` (scripts/demo.sh runs it before the co-simulation).
+BENCH_REPORT = pathlib.Path(__file__).resolve().parents[2] / "target" / "bench" / "report.md"
+
+
+#: How the benchmark's fmi2DoStep row begins (bench/src/main.rs writes it).
+BENCH_ROW = "| `fmi2DoStep` of one 1 ms period (inputs held) |"
+
+
+def bench_figure(path: pathlib.Path) -> str:
+    """The fmi2DoStep row of the benchmark's report, with the run's mode and
+    machine line, or where to get it when there is no report."""
+    if not path.is_file():
+        return "not measured: run `bash scripts/bench.sh`"
+    text = path.read_text()
+    row = next((ln for ln in text.splitlines() if ln.startswith(BENCH_ROW)), None)
+    mode = next((ln for ln in text.splitlines() if ln.startswith("Mode: ")), "")
+    if row is None:
+        return f"not in {path.name}: the FMU was not built for the benchmark"
+    value = row.split("|")[2].strip()
+    kind = mode[len("Mode: "):].split(".")[0] if mode else "unknown mode"
+    return f"{value} (`bash scripts/bench.sh`, {kind}; load and machine: target/bench/report.md)"
+
+
 def fmt(x, unit="", scale=1.0, digits=3):
     if x is None or (isinstance(x, float) and not np.isfinite(x)):
         return "—"
@@ -150,7 +173,7 @@ def transients_section(results: dict) -> list[str]:
         y = fm[2]["y"]
         lines.append(f"| y error max / mean (Fig. 12) | {fmt(y['max'], '', 1e3)} / {fmt(y['mean_abs'], 'mm', 1e3)} | "
                      f"no worse than 0.23 / 0.025 mm |")
-    lines.append("| fmi2DoStep of one period | `bash scripts/bench.sh` | ≤ 1.5 × the step; ≤ 300 ns per step |")
+    lines.append(f"| fmi2DoStep of one period | {bench_figure(BENCH_REPORT)} | ≤ 1.5 × the step; ≤ 300 ns per step |")
     lines += ["", "Onset (first {:.0f} ms of each true contact) and steady state (the rest) apart:".format(
         M.ONSET_WINDOW * 1e3), "",
         "| run | onset max | onset p99 | steady max | steady p99 | steady std | coverage ±2σ |",
