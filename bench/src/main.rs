@@ -569,6 +569,21 @@ fn load_average() -> String {
         .unwrap_or_else(|| "unknown".into())
 }
 
+/// The processor's model name from /proc/cpuinfo, or "unknown": the same
+/// build's fmi2DoStep ratio was 1.54 x on one machine of this workplace and
+/// 1.11 x on another (an AMD EPYC), so a figure needs the processor beside it.
+fn cpu_model() -> String {
+    std::fs::read_to_string("/proc/cpuinfo")
+        .ok()
+        .and_then(|t| {
+            t.lines()
+                .find(|l| l.starts_with("model name"))
+                .and_then(|l| l.split_once(':'))
+                .map(|(_, v)| v.trim().to_owned())
+        })
+        .unwrap_or_else(|| "unknown".into())
+}
+
 fn main() {
     let args: Vec<String> = std::env::args().collect();
     if let Some(i) = args.iter().position(|a| a == "--callgrind-loop") {
@@ -792,9 +807,10 @@ fn main() {
     r.push_str("# Estimator benchmark\n\n");
     r.push_str(&format!(
         "Mode: {mode}. Input: `capi/examples/data/grasp.csv`, {n} samples at 1 kHz, replayed {batches} times per figure; \
-         figures are medians over the replays of ns per sample. Machine: {} cores visible, shared; \
+         figures are medians over the replays of ns per sample. Machine: {} cores visible ({}), shared; \
          load average (1 min) {load_before} at the start, {} at the end.\n\n",
         std::thread::available_parallelism().map(|n| n.get()).unwrap_or(0),
+        cpu_model(),
         load_average()
     ));
     r.push_str("| figure | value | target |\n| --- | --- | --- |\n");
