@@ -9,6 +9,7 @@
 //! cargo run --release -p mechanoreception-estimator --example replay -- \
 //!     target/demo/contact_loss.csv [target/demo/calibration.toml] [name=value ...]
 //! ```
+use estimator::params::ParamValue;
 use estimator::{Estimator, Input, Params};
 use std::collections::HashMap;
 
@@ -67,8 +68,13 @@ fn main() {
                 "debounce" => p.detect.debounce = x,
                 "mu_cld" => p.detect.mu_cld = x,
                 "tau_fdot" => p.detect.tau_fdot = x,
-                "onset_sigmas" => p.detect.onset_sigmas = x,
-                _ => panic!("unknown {k}"),
+                // Any other parameter by its FMI name (detect.onset_sigmas=0),
+                // through the schema's own by-name table.
+                _ => {
+                    if !p.set(k, ParamValue::Real(x)) {
+                        panic!("unknown {k}")
+                    }
+                }
             }
         }
     }

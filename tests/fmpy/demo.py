@@ -87,8 +87,9 @@ BENCH_ROW = "| `fmi2DoStep` of one 1 ms period (inputs held) |"
 
 
 def bench_figure(path: pathlib.Path) -> str:
-    """The fmi2DoStep row of the benchmark's report, with the run's mode and
-    machine line, or where to get it when there is no report."""
+    """The fmi2DoStep row of the benchmark's report, with the run's mode (the
+    report it names has the processor and the load), or where to get it when
+    there is no report."""
     if not path.is_file():
         return "not measured: run `bash scripts/bench.sh`"
     text = path.read_text()
