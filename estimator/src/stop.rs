@@ -105,7 +105,7 @@
 //! F_stop = 0 there):
 //!
 //! ```text
-//! resting:  ŷ in the band and |ẏ| ≤ v_rest for REST_TIME
+//! resting:  ŷ in the band and |ẏ| ≤ v_rest for REST_TIME (a faster sample costs REST_DRAIN samples of it)
 //! leaving:  resting, then ẏ away from the stop (−ẏ at the upper stop) > v_rest,     (S7)
 //!           with F̂ ≠ 0 (a held force that claims to have held the slider)
 //!           ⇒ F_stop = 0 and F_ext > f_s ≥ F̂ (upper; mirrored at the lower stop):
@@ -135,6 +135,15 @@
 //! faster than `stop.v_rest` stays below it for less than half its period
 //! (19–33 ms on the simulated gripper).
 //!
+//! The rest is counted with a drain, not a reset: a sample faster than
+//! v_rest takes [`REST_DRAIN`] samples of rest off, and at most
+//! [`REST_BANK`] × REST_TIME is kept. ẏ's noise on a slider that rests on
+//! the stop passes v_rest now and then (in 1–8 % of the samples on the
+//! simulated grippers, up to 11 mm/s): with a reset, one such sample in the
+//! 20 ms before the hand let go left the held force standing through the
+//! release (−3.7 N for 60 ms after the hand's −3 N had gone, on one unit of
+//! the tolerance study).
+//!
 //! The band must exceed the worst error of ŷ near the stop (the Fig. 12
 //! displacement error is 0.23 mm at most on the simulated gripper) and stay
 //! clear of the y that grasps reach.
@@ -160,6 +169,17 @@ pub const EVIDENCE_SIGMAS: f64 = 2.0;
 /// `stop.v_rest` (below it for less than half a period of 38–65 ms) is
 /// taken for rest.
 pub const REST_TIME: f64 = 0.02;
+
+/// How many samples of rest one sample faster than `stop.v_rest` costs
+/// (S7): 4, so a ringing that is slow for less than 80 % of the time (half
+/// its period or less, above) never adds up to rest, while ẏ's noise on a
+/// slider at rest, which passes v_rest in 1–8 % of the samples on the
+/// simulated grippers, does not undo it.
+pub const REST_DRAIN: f64 = 4.0;
+
+/// The most rest that is kept, in [`REST_TIME`]s (S7): twice, so that a
+/// noise sample just before a release leaves the slider rested.
+pub const REST_BANK: f64 = 2.0;
 
 /// Whether the slider is at a stop, with the hold-off after it left the band,
 /// and the estimate of the external force there (module doc, S1–S5).
@@ -298,8 +318,16 @@ impl<T: Real> StopMonitor<T> {
         // S7. Away from the stop: −ẏ at the upper one (the fingers open).
         let away = if self.upper { -v } else { v };
         let rested = self.rest >= c::<T>(REST_TIME) - dt * c::<T>(0.5);
+        // A sample faster than v_rest takes REST_DRAIN samples' worth of
+        // rest off, not all of it: the noise of ẏ on a slider that rests
+        // passes v_rest now and then, and a reset just before a release
+        // missed the leaving (S7).
         if in_band && v.abs() <= p.v_rest {
-            self.rest += dt;
+            let cap = c::<T>(REST_BANK * REST_TIME);
+            self.rest = if self.rest + dt < cap { self.rest + dt } else { cap };
+        } else if in_band {
+            let left_over = self.rest - c::<T>(REST_DRAIN) * dt;
+            self.rest = if left_over > T::zero() { left_over } else { T::zero() };
         } else {
             self.rest = T::zero();
         }
@@ -475,6 +503,36 @@ mod tests {
         }
         assert_eq!(out.force, -2.0);
         assert!((out.sigma - (0.1 + p.drift * 0.1)).abs() < 1e-9, "{}", out.sigma);
+    }
+
+    /// S7's rest count: a noise sample of ẏ above v_rest just before the
+    /// release costs REST_DRAIN samples of rest, not all of it, so the
+    /// leaving is still seen; a ringing slow for half of each period (what a
+    /// ringing faster than v_rest is at most, module doc) never rests.
+    #[test]
+    fn a_noise_sample_does_not_undo_the_rest_and_a_ringing_never_rests() {
+        let p = StopParams::default();
+        let v_away = -2.0 * p.v_rest;
+        let (mut m, _) = arrived_upper(-3.0, 0.1);
+        for _ in 0..(REST_BANK * REST_TIME / DT).round() as usize {
+            m.update(9.8e-3, 0.0, DT, &p);
+        }
+        // One sample at 1.1 v_rest towards the stop, 3 ms before the release.
+        m.update(9.8e-3, 1.1 * p.v_rest, DT, &p);
+        for _ in 0..3 {
+            m.update(9.8e-3, 0.0, DT, &p);
+        }
+        assert!(m.update(9.7e-3, v_away, DT, &p) && m.left, "rest {} s", m.rest);
+
+        // A ringing on the stop for 1 s, 40 ms period: 22 ms at twice v_rest
+        // (either way), then 18 ms slow.
+        let (mut m, _) = arrived_upper(-3.0, 0.1);
+        for k in 0..1000 {
+            let v = if k % 40 >= 22 { 0.0 } else if k % 80 < 40 { 2.0 * p.v_rest } else { -2.0 * p.v_rest };
+            m.update(9.8e-3, v, DT, &p);
+            assert!(m.rest < REST_TIME - 0.5 * DT, "sample {k}: rest {} s", m.rest);
+            assert!(!m.left, "sample {k}");
+        }
     }
 
     /// S7: a slider that rests in the band for REST_TIME and then moves away
