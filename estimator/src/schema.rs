@@ -518,10 +518,11 @@ macro_rules! for_each_param {
                 /// bounces. Default 6 N s/m: the estimate read −4.1 N against the hand's
                 /// −3 N at 0.17 m/s, and −0.7 N against 0 at 0.12 m/s before the stop
                 /// after a contact loss (the realistic and the legacy plant, Fig. 17 and
-                /// 18).
+                /// 18). The same error, as a bias −c_v ẏ, is taken off the estimate the
+                /// hold starts from (S2, S9).
                 sigma_speed: Real = 6.0;
                     1005, Tunable, "N.s/m", "", [non_negative], "",
-                    "At an end stop, the observer's error per m/s of slider speed (friction it does not model): its estimate is weighted by it there";
+                    "At an end stop, the observer's error per m/s of slider speed (friction it does not model): its estimate is weighted by it there, and the force held from the arrival is corrected by it";
                 /// (S7 in [`crate::stop`]): a slider in the band whose |ẏ| stays at most
                 /// this for `stop::REST_TIME` rests on the stop; one that then moves away
                 /// from it faster has left it, and the held estimate is void. Default

@@ -88,6 +88,9 @@ struct PeriodGains<T> {
     observer: AdaptiveGains<T>,
     /// [`crate::detection::fdot_blend`].
     fdot: T,
+    /// How long an impact at a stop shows in the velocity filter, s (S9,
+    /// [`crate::stop::SHADOW_TIME_CONSTANTS`] / ω_v).
+    shadow: T,
 }
 
 impl<T: Real> PeriodGains<T> {
@@ -105,6 +108,7 @@ impl<T: Real> PeriodGains<T> {
             ),
             observer: AdaptiveGains::new(p.observer.K_O, p.observer.K_max, p.observer.n_sigma, dt),
             fdot: crate::detection::fdot_blend(dt, p.detect.tau_fdot),
+            shadow: c::<T>(crate::stop::SHADOW_TIME_CONSTANTS) / p.observer.omega_v,
         }
     }
 }
@@ -609,14 +613,15 @@ fn contact_force<T: Real>(
     } else if at_stop {
         if !was_at_stop || was_left {
             // S2: what pushed the slider here is the last estimate off the
-            // stop (or, back on it after S7, the observer's last).
+            // stop (or, back on it after S7, the observer's last), less the
+            // observer's known error at this speed (−c_v ẏ, S9).
             let sigma = s.last.F_e_sigma;
-            s.stop.arrive(s.last.F_e, (sigma * sigma + speed * speed).sqrt());
+            s.stop.arrive(s.last.F_e + speed, (sigma * sigma + speed * speed).sqrt());
         }
         let f = if k.clamped || crate::stop::StopMonitor::beyond(y, &prm.stop) {
-            s.stop.hold(dt, &prm.stop)
+            s.stop.hold(a.gains.shadow, dt, &prm.stop)
         } else {
-            s.stop.track(f_obs, var_obs + speed * speed, sigma_model, dt, &prm.stop)
+            s.stop.track(f_obs, var_obs + speed * speed, sigma_model, a.gains.shadow, dt, &prm.stop)
         };
         if f.censored {
             // S6: the stop's load stays out of the observer's memory.

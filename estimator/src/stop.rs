@@ -43,17 +43,17 @@
 //! censored, since the stop's load could have made it):
 //!
 //! ```text
-//! arrival:  P = σ_F⁻² + (c_v ẏ)²,  F̂ = min(0, F_e⁻) if |F_e⁻| > 2 √P, else 0   (S2)
+//! arrival:  P = σ_F⁻² + (c_v ẏ)²,  f⁻ = F_e⁻ + c_v ẏ,  F̂ = min(0, f⁻) if |f⁻| > 2 √P, else 0   (S2)
 //! predict:  √P ← √P + r T,  r = stop.drift                                    (S3)
 //! e = f_obs − F̂,  R = σ_obs² + σ_model² + (c_v ẏ)²,  c_v = stop.sigma_speed
-//! censored if ŷ is in the band and e > 3 √(P + R); otherwise, if |e| > 2 √(P + R):   (S4)
+//! censored if ŷ is in the band, at rest, and e > 3 √(P + R) (or by S9); otherwise, if |e| > 2 √(P + R):   (S4)
 //!           K = P / (P + R),  F̂ ← F̂ + K e,  P ← max((1 − K) P, σ_model²)
 //! report:   F_e = min(0, F̂),  σ_F = √P                                        (S5)
 //! ```
 //!
 //! (mirrored at the lower stop: max instead of min, −e in the censoring
 //! test). F_e⁻ and σ_F⁻ are the estimate and its σ of the sample before
-//! arrival: what pushed the slider there (about 0 after a contact loss or
+//! arrival, c_v ẏ the observer's speed error at arrival (S9): what pushed the slider there (about 0 after a contact loss or
 //! when the actuator drove it, the hand's force when a hand squeezed it).
 //! σ_obs is the observer's own residual σ ([`crate::observer`]), with the
 //! lag of a transient it has not caught up yet.
@@ -135,6 +135,44 @@
 //! faster than `stop.v_rest` stays below it for less than half its period
 //! (19–33 ms on the simulated gripper).
 //!
+//! # The impact's own impulse (S9)
+//!
+//! S6 clears the observer's memory of a censored impact, but not the
+//! velocity filter's ([`crate::filter`]): the filter still owes part of the
+//! jump Δv of the slider's velocity that the stop caused, and p = M θ̇
+//! catches up with it in the samples after. The observer reads that
+//! catching up as a force that opens the fingers: on the stop's side of F̂.
+//! For a critically damped type-2 loop of bandwidth ω_v a jump Δv leaves
+//! the velocity error Δv (1 − ω_v t) e^(−ω_v t), so the momentum still owed
+//! is M Δv (ω_v t − 1) e^(−ω_v t): 13.5 % of the jump at ω_v t = 2, about
+//! when a bounce leaves the band, 1.2 % at ω_v t = 6. On the plant, in
+//! passive mode at y = 6 mm, it read 2.3 N of opening force against the
+//! hand's −3 N 7 ms after the slider left the band, and replaced the held
+//! −2.98 N for 19 ms; inside the band the same impulse, smaller than the
+//! gate of S4 on the softer bounces, moved F̂ by up to 2 N. A slider that
+//! moves in the band is hitting the stop or flying off it within ŷ's error
+//! of it. Hence, on the stop's side (e > 0 at the upper stop, e < 0 at the
+//! lower), however small:
+//!
+//! ```text
+//! censored in the band while |ẏ| > v_rest,                                      (S9)
+//! censored out of the band for t_s after the last sample censored in it (or held beyond it),
+//!   t_s = SHADOW_TIME_CONSTANTS / ω_v   (6 / ω_v: 15 ms at 400 rad/s)
+//! ```
+//!
+//! The gate of S4 is left to a slider at rest in the band, where a hand that
+//! eases off shows as f_obs rising and a load of the stop's as f_obs far
+//! above F̂. e on the other side (a hand squeezing harder) is followed as in
+//! S4 everywhere. The censored samples are kept out of the observer's memory
+//! (S6), so the observer leaves the shadow from F̂, not from the impulse.
+//!
+//! With the stop's side closed in the bounces, F̂ is what arrived (S2), so
+//! S2 takes the observer's known speed error off the estimate it starts from:
+//! F_e⁻ + c_v ẏ, the bias the observer shows in fast motion (−c_v ẏ, the
+//! −4.1 N against −3 N at 0.17 m/s above; the same correction S8 makes in
+//! the contact decision), with P keeping (c_v ẏ)², since the bias differs
+//! from gripper to gripper.
+//!
 //! The rest is counted with a drain, not a reset: a sample faster than
 //! v_rest takes [`REST_DRAIN`] samples of rest off, and at most
 //! [`REST_BANK`] × REST_TIME is kept. ẏ's noise on a slider that rests on
@@ -181,6 +219,15 @@ pub const REST_DRAIN: f64 = 4.0;
 /// noise sample just before a release leaves the slider rested.
 pub const REST_BANK: f64 = 2.0;
 
+/// How long the velocity filter carries an impact, in its time constants
+/// 1/ω_v (S9): after a jump Δv of the true velocity the critically damped
+/// type-2 loop ([`crate::filter`]) still owes M Δv (ω t − 1) e^(−ω t) of
+/// the momentum, and the observer reads what it owes as force. The
+/// fraction is 13.5 % at ω t = 2, about when a bounce leaves the band (on
+/// the plant that part alone read 2.3 N of opening force against the hand's
+/// −3 N, 7 ms after the slider left the band), and 1.2 % at 6.
+pub const SHADOW_TIME_CONSTANTS: f64 = 6.0;
+
 /// Whether the slider is at a stop, with the hold-off after it left the band,
 /// and the estimate of the external force there (module doc, S1–S5).
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize, Default)]
@@ -202,6 +249,11 @@ pub struct StopMonitor<T> {
     /// The slider left the stop from rest and has not come back onto it:
     /// the held estimate is void and F_e is the observer's (S7).
     pub left: bool,
+    /// Time left in which an impact censored in the band (or beyond it)
+    /// still shows in the velocity filter, s (S9).
+    pub shadow: T,
+    /// The slider moves faster than `stop.v_rest` (S9).
+    pub moving: bool,
 }
 
 /// What is reported at the stop for one sample (S5).
@@ -228,6 +280,7 @@ impl<T: Real> StopMonitor<T> {
         let shown = f.abs() > c::<T>(2.0) * sigma;
         self.force = if shown { self.one_sided(f) } else { T::zero() };
         self.var = sigma * sigma;
+        self.shadow = T::zero();
     }
 
     /// `f` limited to the side an external force can have at this stop:
@@ -243,11 +296,12 @@ impl<T: Real> StopMonitor<T> {
         }
     }
 
-    /// One sample at the stop (S3–S5): `f_obs` is the observer's estimate
+    /// One sample at the stop (S3–S5, S9): `f_obs` is the observer's estimate
     /// (N), `var_obs` its variance with the model part (N², > 0: the model
     /// part and the observer's noise floor), `sigma_model` the model part
-    /// alone (N), `dt` the period (s).
-    pub fn track(&mut self, f_obs: T, var_obs: T, sigma_model: T, dt: T, p: &StopParams<T>) -> StopForce<T> {
+    /// alone (N), `shadow` how long an impact shows in the velocity filter
+    /// ([`SHADOW_TIME_CONSTANTS`] / ω_v, s), `dt` the period (s).
+    pub fn track(&mut self, f_obs: T, var_obs: T, sigma_model: T, shadow: T, dt: T, p: &StopParams<T>) -> StopForce<T> {
         let sd = self.var.sqrt() + p.drift * dt;
         self.var = sd * sd;
         let e = f_obs - self.force;
@@ -259,7 +313,17 @@ impl<T: Real> StopMonitor<T> {
         // that error, not by the error itself: in the fast approach and the
         // bounces the error is a bias (the friction the model leaves out),
         // not noise, and averaging would keep it.
-        let censored = self.in_band && towards_stop > c::<T>(GATE_SIGMAS) * total.sqrt();
+        // S9: out of the band but within the shadow of an impact, anything
+        // on the stop's side may be the impulse the velocity filter still
+        // owes, however small.
+        let gate = if self.moving { T::zero() } else { c::<T>(GATE_SIGMAS) * total.sqrt() };
+        let loaded = self.in_band && towards_stop > gate;
+        let censored = loaded || (!self.in_band && self.shadow > T::zero() && towards_stop > T::zero());
+        if loaded {
+            self.shadow = shadow;
+        } else if self.shadow > T::zero() {
+            self.shadow -= dt;
+        }
         if !censored && total > T::zero() && e.abs() > c::<T>(EVIDENCE_SIGMAS) * total.sqrt() {
             let k = self.var / total;
             self.force += k * e;
@@ -276,11 +340,14 @@ impl<T: Real> StopMonitor<T> {
         }
     }
 
-    /// One sample at the stop without a usable estimate (S3, S5): θ was
+    /// One sample at the stop without a usable estimate (S3, S5, S9): θ was
     /// clamped at the linkage's reach, or ŷ is beyond the stop by more than
     /// the band, which no real slider is (the model is off there, as on an
     /// uncalibrated gripper): F̂ is held and its variance grows.
-    pub fn hold(&mut self, dt: T, p: &StopParams<T>) -> StopForce<T> {
+    pub fn hold(&mut self, shadow: T, dt: T, p: &StopParams<T>) -> StopForce<T> {
+        // What happened here reaches the observer through the velocity
+        // filter after the slider is back (S9).
+        self.shadow = shadow;
         let sd = self.var.sqrt() + p.drift * dt;
         self.var = sd * sd;
         StopForce {
@@ -313,8 +380,10 @@ impl<T: Real> StopMonitor<T> {
             if self.since >= p.hold - dt * c::<T>(0.5) {
                 self.at_stop = false;
                 self.since = T::zero();
+                self.shadow = T::zero();
             }
         }
+        self.moving = v.abs() > p.v_rest;
         // S7. Away from the stop: −ẏ at the upper one (the fingers open).
         let away = if self.upper { -v } else { v };
         let rested = self.rest >= c::<T>(REST_TIME) - dt * c::<T>(0.5);
@@ -353,6 +422,8 @@ mod tests {
     use crate::testing::Noise;
 
     const DT: f64 = 1e-3;
+    /// S9's shadow at the default ω_v = 400 rad/s.
+    const SHADOW: f64 = SHADOW_TIME_CONSTANTS / 400.0;
 
     /// A monitor that has just arrived at the upper stop (ŷ in the band)
     /// with the estimate `f` ± `sigma` of the sample before.
@@ -376,7 +447,7 @@ mod tests {
             // The impact, then a stop that stays loaded with 11 N: beyond
             // the gate 3 √(P + R) all along (P reaches (0.1 + 2 · 0.5)² N²).
             let f_obs = if k < 30 { 40.0 } else { -3.0 + 11.0 };
-            let out = m.track(f_obs, r * r + sm * sm, sm, DT, &p);
+            let out = m.track(f_obs, r * r + sm * sm, sm, SHADOW, DT, &p);
             assert_eq!(out.force, -3.0, "sample {k}");
             assert!(out.sigma > last_sigma, "sample {k}: {} after {last_sigma}", out.sigma);
             last_sigma = out.sigma;
@@ -421,7 +492,8 @@ mod tests {
                 let load = if k % 200 < 20 { 30.0 } else { 0.0 };
                 let f_obs = 3.0 * noise.gauss() + if upper { load } else { -load };
                 let before = m.force;
-                let out = m.track(f_obs, 0.01, 0.05, DT, &p);
+                let shadowed = m.shadow > 0.0;
+                let out = m.track(f_obs, 0.01, 0.05, SHADOW, DT, &p);
                 if upper {
                     assert!(out.force <= 0.0, "upper, sample {k}: {}", out.force);
                 } else {
@@ -429,7 +501,7 @@ mod tests {
                 }
                 if out.censored {
                     censored += 1;
-                    assert!(m.in_band && m.force == before, "sample {k}");
+                    assert!((m.in_band || shadowed) && m.force == before, "sample {k}");
                 }
                 assert!(out.sigma.is_finite() && out.sigma > 0.0);
             }
@@ -447,22 +519,80 @@ mod tests {
         let var_obs = 0.05f64 * 0.05 + 0.05 * 0.05;
         // What S4 leaves unresolved: 2 √(P + R), with P at least σ_model².
         let evidence = EVIDENCE_SIGMAS * (0.05f64 * 0.05 + var_obs).sqrt();
-        let mut out = m.track(-1.0, var_obs, 0.05, DT, &p);
+        let mut out = m.track(-1.0, var_obs, 0.05, SHADOW, DT, &p);
         for _ in 0..20 {
-            out = m.track(-2.5, var_obs, 0.05, DT, &p);
+            out = m.track(-2.5, var_obs, 0.05, SHADOW, DT, &p);
         }
         assert!((out.force + 2.5).abs() <= evidence, "{}", out.force);
         let held = out.force;
         for _ in 0..5 {
-            out = m.track(0.0, var_obs, 0.05, DT, &p);
+            out = m.track(0.0, var_obs, 0.05, SHADOW, DT, &p);
             assert!(out.censored);
         }
         assert_eq!(out.force, held);
+        // Out of the band the rise is still censored while the velocity
+        // filter may carry the load's impulse (S9), then followed.
         m.update(9.0e-3, 0.0, DT, &p);
-        for _ in 0..10 {
-            out = m.track(0.0, var_obs, 0.05, DT, &p);
+        let shadow_samples = (SHADOW / DT).round() as usize;
+        for k in 0..shadow_samples {
+            out = m.track(0.0, var_obs, 0.05, SHADOW, DT, &p);
+            assert!(out.censored && out.force == held, "sample {k} of the shadow");
         }
-        assert!(out.force.abs() <= evidence, "{}", out.force);
+        for _ in 0..10 {
+            out = m.track(0.0, var_obs, 0.05, SHADOW, DT, &p);
+        }
+        assert!(!out.censored && out.force.abs() <= evidence, "{}", out.force);
+    }
+
+    /// S9, on a bounce: the slider hits the upper stop under a hand's −3 N
+    /// (the impact censored in the band) and flies off it. In the flight
+    /// the observer reads the impulse the velocity filter still owes as
+    /// opening force (+2.3 N on the plant, 7 ms out of the band): for the
+    /// shadow after the last censored sample that side is censored however
+    /// small the step, while a force further on the hand's side is
+    /// followed at once (a harder squeeze). After the shadow the opening
+    /// side is evidence again.
+    #[test]
+    fn a_bounce_s_flight_keeps_the_impact_out_for_the_shadow() {
+        let (mut m, p) = arrived_upper(-3.0, 0.1);
+        let var_obs = 0.05f64 * 0.05 + 0.05 * 0.05;
+        for _ in 0..5 {
+            assert!(m.track(30.0, var_obs, 0.05, SHADOW, DT, &p).censored);
+        }
+        m.update(9.0e-3, -0.15, DT, &p);
+        assert!(!m.in_band && m.at_stop);
+        let shadow_samples = (SHADOW / DT).round() as usize;
+        for k in 0..shadow_samples {
+            // The filter's tail: (ω t − 1) e^(−ω t) of an impulse, read as
+            // up to +2.3 N over the hand's force.
+            let tail = 2.3 * (-(k as f64) / 5.0).exp();
+            let out = m.track(-3.0 + tail, var_obs, 0.05, SHADOW, DT, &p);
+            assert!(out.censored && out.force == -3.0, "sample {k}: {out:?}");
+        }
+        let out = m.track(-3.0 + 2.0, var_obs, 0.05, SHADOW, DT, &p);
+        assert!(!out.censored && out.force > -3.0, "after the shadow: {out:?}");
+
+        // In the band a slider that moves is in the impact: the stop's side
+        // is censored below the gate as well; at rest the gate applies.
+        let (mut m, p) = arrived_upper(-3.0, 0.1);
+        m.update(9.8e-3, -0.15, DT, &p);
+        // 0.3 N: beyond the evidence threshold 2 √(P + R), within the gate 3 √(P + R).
+        let out = m.track(-3.0 + 0.3, var_obs, 0.05, SHADOW, DT, &p);
+        assert!(out.censored && out.force == -3.0, "moving in the band: {out:?}");
+        let (mut m, p) = arrived_upper(-3.0, 0.1);
+        m.update(9.8e-3, 0.0, DT, &p);
+        let out = m.track(-3.0 + 0.3, var_obs, 0.05, SHADOW, DT, &p);
+        assert!(!out.censored && out.force > -3.0, "at rest in the band: {out:?}");
+
+        // A harder squeeze inside the shadow is followed.
+        let (mut m, p) = arrived_upper(-3.0, 0.1);
+        assert!(m.track(30.0, var_obs, 0.05, SHADOW, DT, &p).censored);
+        m.update(9.0e-3, -0.15, DT, &p);
+        let mut out = m.track(-5.0, var_obs, 0.05, SHADOW, DT, &p);
+        for _ in 0..5 {
+            out = m.track(-5.0, var_obs, 0.05, SHADOW, DT, &p);
+        }
+        assert!(!out.censored && out.force < -4.5, "{out:?}");
     }
 
     /// S3–S4: a held estimate that f_obs contradicts by `e` on the stop's
@@ -479,7 +609,7 @@ mod tests {
         let t_gate = (((e / n) * (e / n) - var_obs).sqrt() - sigma0) / p.drift;
         let mut given_up = None;
         for k in 1..=2000 {
-            let out = m.track(-3.0, var_obs, 0.0, DT, &p);
+            let out = m.track(-3.0, var_obs, 0.0, SHADOW, DT, &p);
             if given_up.is_none() && out.force > -3.5 {
                 given_up = Some(k as f64 * DT);
             }
@@ -497,9 +627,9 @@ mod tests {
         let (mut m, p) = arrived_upper(-2.0, 0.1);
         assert!(!StopMonitor::beyond(p.y_max + 0.4e-3, &p));
         assert!(StopMonitor::beyond(p.y_max + 0.6e-3, &p) && StopMonitor::beyond(p.y_min - 0.6e-3, &p));
-        let mut out = m.hold(DT, &p);
+        let mut out = m.hold(SHADOW, DT, &p);
         for _ in 1..100 {
-            out = m.hold(DT, &p);
+            out = m.hold(SHADOW, DT, &p);
         }
         assert_eq!(out.force, -2.0);
         assert!((out.sigma - (0.1 + p.drift * 0.1)).abs() < 1e-9, "{}", out.sigma);

@@ -166,7 +166,11 @@ before the arrival (its F_e_sigma growing by stop.drift per second), changed onl
 observer's error, which grows with speed (stop.sigma_speed), and never past the side a stop leaves open \
 (at most 0 at the upper stop, so a hand squeezing the fingers shut shows; at least 0 at the lower). A \
 slider that leaves the stop after resting on it (speed below stop.v_rest) voids a held force, which the \
-stop carried, and F_e is the observer's again. Contact is not declared at a stop; reaching the closing \
+stop carried, and F_e is the observer's again. While the slider bounces in the band, and for \
+6 / observer.omega_v after an impact (15 ms at the default) while the velocity filter still carries the \
+impact's momentum, a reading on the stop's side is not taken for the object's force; the force held \
+from the arrival is corrected by the observer's speed error there (stop.sigma_speed times the speed). \
+Contact is not declared at a stop; reaching the closing \
 stop (stop.y_max) during a contact ends it, as a contact loss when the exhaust valve is closed (the \
 fingers closed through where the object was); at the opening stop the touch that forces the fingers \
 open goes on. While the fingers open fast, the contact decision takes F_e less the observer's speed \

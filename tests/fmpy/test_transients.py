@@ -120,14 +120,13 @@ def test_passive_squeeze_onto_the_stop(runs):
     assert np.all(r["est.F_e"][stop & (r["est.y"] > 0.0)] <= 0.0)
 
 
-@pytest.mark.xfail(strict=True, reason="measured 2026-12-18, after S7 (leaving the stop from rest voids the held "
-                   "-3 N, which used to stay 50 ms after the hand let go, 2.96 N 15 ms after it): 2.35 N at "
-                   "t = 2.043 s, in the flight after the first bounce of the squeeze onto the stop, where the "
-                   "velocity filter still carries the impact (target 1.5 N, not met)")
 def test_passive_squeeze_whole_run_within_the_force_bound(runs):
     """The same run: |F_e error| within the issue's F_e bound over the whole
     run outside the onset-latency budget after each step of the hand's
-    force (a step no causal estimator follows within a sample)."""
+    force (a step no causal estimator follows within a sample). Before S9
+    (crate::stop) this failed at 2.35 N, 2.043 s: in the flight after the
+    first bounce the velocity filter still carried the impact, and the
+    observer's reading of it replaced the hand's held −3 N."""
     sc, r, _ = runs("passive_y6")
     e = np.abs(r["est.F_e"] - M.mean_finger_force(r))
     outside = ~after_losses(r, hand_steps(sc), T["onset_latency"])
@@ -161,8 +160,11 @@ def test_whole_run_force_error(request, name, profile):
     assert f["std"] <= T["F_std"], f
 
 
-@pytest.mark.xfail(strict=True, reason="the spring of Fig. 13 rises to 3.5 N within 4 ms of the first touch and "
-                   "bounces off; the estimate trails by 3.2 N at that moment (target 1.5 N, not met)")
+@pytest.mark.xfail(strict=True, reason="measured 2026-12-22 on the realistic plant: the spring of Fig. 13 takes "
+                   "the true force from 0 to 2.0 N within 6 ms of the first touch; the estimate, which sees the "
+                   "touch late (ŷ trails y by 1.6 ms in the approach, and the velocity filter adds 4.6 ms under a "
+                   "deceleration), trails by 1.75 N "
+                   "at that moment (target 1.5 N, not met)")
 def test_spring_onset_error_within_bound(runs):
     _, r, _ = runs("spring_force")
     assert M.force_whole_run(r)["onset"]["max"] <= T["F_max"]
