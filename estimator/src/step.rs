@@ -91,6 +91,8 @@ struct PeriodGains<T> {
     /// How long an impact at a stop shows in the velocity filter, s (S9,
     /// [`crate::stop::SHADOW_TIME_CONSTANTS`] / ω_v).
     shadow: T,
+    /// 1 − exp(−T/τ) of [`crate::stop::ARRIVAL_TAU`].
+    approach: T,
 }
 
 impl<T: Real> PeriodGains<T> {
@@ -109,6 +111,7 @@ impl<T: Real> PeriodGains<T> {
             observer: AdaptiveGains::new(p.observer.K_O, p.observer.K_max, p.observer.n_sigma, dt),
             fdot: crate::detection::fdot_blend(dt, p.detect.tau_fdot),
             shadow: c::<T>(crate::stop::SHADOW_TIME_CONSTANTS) / p.observer.omega_v,
+            approach: -(-(dt / c::<T>(crate::stop::ARRIVAL_TAU))).exp_m1(),
         }
     }
 }
@@ -614,9 +617,10 @@ fn contact_force<T: Real>(
         if !was_at_stop || was_left {
             // S2: what pushed the slider here is the last estimate off the
             // stop (or, back on it after S7, the observer's last), less the
-            // observer's known error at this speed (−c_v ẏ, S9).
+            // observer's known error at its speed (−c_v ẏ, S9), averaged
+            // over the approach's last ARRIVAL_TAU.
             let sigma = s.last.F_e_sigma;
-            s.stop.arrive(s.last.F_e + speed, (sigma * sigma + speed * speed).sqrt());
+            s.stop.arrive(s.stop.approach, (sigma * sigma + speed * speed).sqrt());
         }
         let f = if k.clamped || crate::stop::StopMonitor::beyond(y, &prm.stop) {
             s.stop.hold(a.gains.shadow, dt, &prm.stop)
@@ -633,6 +637,8 @@ fn contact_force<T: Real>(
     } else {
         (f_obs, var_obs.sqrt())
     };
+    // S2's starting point for the next arrival (crate::stop::ARRIVAL_TAU).
+    s.stop.follow_approach(F_e + speed, a.gains.approach);
     Force {
         F_e,
         F_e_sigma,

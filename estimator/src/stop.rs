@@ -43,7 +43,7 @@
 //! censored, since the stop's load could have made it):
 //!
 //! ```text
-//! arrival:  P = σ_F⁻² + (c_v ẏ)²,  f⁻ = F_e⁻ + c_v ẏ,  F̂ = min(0, f⁻) if |f⁻| > 2 √P, else 0   (S2)
+//! arrival:  P = σ_F⁻² + (c_v ẏ)²,  f⁻ = ⟨F_e + c_v ẏ⟩,  F̂ = min(0, f⁻) if |f⁻| > 2 √P, else 0   (S2)
 //! predict:  √P ← √P + r T,  r = stop.drift                                    (S3)
 //! e = f_obs − F̂,  R = σ_obs² + σ_model² + (c_v ẏ)²,  c_v = stop.sigma_speed
 //! censored if ŷ is in the band, at rest, and e > 3 √(P + R) (or by S9); otherwise, if |e| > 2 √(P + R):   (S4)
@@ -53,7 +53,8 @@
 //!
 //! (mirrored at the lower stop: max instead of min, −e in the censoring
 //! test). F_e⁻ and σ_F⁻ are the estimate and its σ of the sample before
-//! arrival, c_v ẏ the observer's speed error at arrival (S9): what pushed the slider there (about 0 after a contact loss or
+//! arrival, ⟨F_e + c_v ẏ⟩ the estimate less the observer's speed error
+//! (S9) averaged over the last [`ARRIVAL_TAU`]: what pushed the slider there (about 0 after a contact loss or
 //! when the actuator drove it, the hand's force when a hand squeezed it).
 //! σ_obs is the observer's own residual σ ([`crate::observer`]), with the
 //! lag of a transient it has not caught up yet.
@@ -167,11 +168,13 @@
 //! (S6), so the observer leaves the shadow from F̂, not from the impulse.
 //!
 //! With the stop's side closed in the bounces, F̂ is what arrived (S2), so
-//! S2 takes the observer's known speed error off the estimate it starts from:
-//! F_e⁻ + c_v ẏ, the bias the observer shows in fast motion (−c_v ẏ, the
+//! S2 takes the observer's known speed error off the estimate it starts from,
+//! F_e + c_v ẏ (the bias the observer shows in fast motion is −c_v ẏ, the
 //! −4.1 N against −3 N at 0.17 m/s above; the same correction S8 makes in
-//! the contact decision), with P keeping (c_v ẏ)², since the bias differs
-//! from gripper to gripper.
+//! the contact decision), and averages it over the last [`ARRIVAL_TAU`]
+//! rather than taking the sample before alone, which carries the observer's
+//! noise at the gain the fast approach has raised. P keeps (c_v ẏ)², since
+//! the bias differs from gripper to gripper.
 //!
 //! The rest is counted with a drain, not a reset: a sample faster than
 //! v_rest takes [`REST_DRAIN`] samples of rest off, and at most
@@ -219,6 +222,13 @@ pub const REST_DRAIN: f64 = 4.0;
 /// noise sample just before a release leaves the slider rested.
 pub const REST_BANK: f64 = 2.0;
 
+/// Memory of the estimate an arrival starts from (S2), s: 3 ms. The
+/// sample before the arrival alone carries the observer's noise at the gain
+/// the approach has raised (one unit of the tolerance study arrived on a
+/// one-sample −5.1 N after −3.7…−4.2 N), and the hand's force does not
+/// change within a few milliseconds of the stop.
+pub const ARRIVAL_TAU: f64 = 0.003;
+
 /// How long the velocity filter carries an impact, in its time constants
 /// 1/ω_v (S9): after a jump Δv of the true velocity the critically damped
 /// type-2 loop ([`crate::filter`]) still owes M Δv (ω t − 1) e^(−ω t) of
@@ -254,6 +264,9 @@ pub struct StopMonitor<T> {
     pub shadow: T,
     /// The slider moves faster than `stop.v_rest` (S9).
     pub moving: bool,
+    /// The speed-corrected estimate F_e + c_v ẏ averaged over the last
+    /// [`ARRIVAL_TAU`], N: what S2 starts from.
+    pub approach: T,
 }
 
 /// What is reported at the stop for one sample (S5).
@@ -281,6 +294,13 @@ impl<T: Real> StopMonitor<T> {
         self.force = if shown { self.one_sided(f) } else { T::zero() };
         self.var = sigma * sigma;
         self.shadow = T::zero();
+    }
+
+    /// Follows the speed-corrected estimate `f` (N) off the stop with the
+    /// weight `b` = 1 − exp(−T / ARRIVAL_TAU): the next arrival starts
+    /// from it (S2).
+    pub fn follow_approach(&mut self, f: T, b: T) {
+        self.approach += b * (f - self.approach);
     }
 
     /// `f` limited to the side an external force can have at this stop:
@@ -455,6 +475,27 @@ mod tests {
         // σ of the hold: the 0.1 N it arrived with, plus 2 N/s · 0.5 s.
         let expected = 0.1 + p.drift * 0.5;
         assert!((last_sigma - expected).abs() < 1e-9, "{last_sigma} vs {expected}");
+    }
+
+    /// S2: an arrival starts from the approach's average, not from a
+    /// one-sample spike of the observer just before it (−5.1 N after
+    /// −3.8 N on a unit of the tolerance study): the spike enters with the
+    /// weight b of one sample only.
+    #[test]
+    fn an_arrival_starts_from_the_approach_not_from_its_last_sample() {
+        let b = -(-(DT / ARRIVAL_TAU)).exp_m1();
+        let p = StopParams::default();
+        let mut m = StopMonitor::<f64>::default();
+        for _ in 0..30 {
+            m.follow_approach(-3.8, b);
+        }
+        m.follow_approach(-5.1, b);
+        assert!(m.update(9.8e-3, 0.15, DT, &p));
+        m.arrive(m.approach, 0.1);
+        // From 0: −3.8 (1 − (1 − b)^30), then one step towards −5.1.
+        let expected = -3.8 + b * (-5.1 + 3.8) + 3.8 * (1.0 - b).powi(31);
+        assert!((m.force - expected).abs() < 1e-12, "{} vs {expected}", m.force);
+        assert!((m.force + 3.8).abs() < 0.4 && (m.force + 5.1).abs() > 0.9, "{}", m.force);
     }
 
     /// S2: what the upper stop rules out is not carried in: a positive force
