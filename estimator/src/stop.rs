@@ -333,9 +333,9 @@ impl<T: Real> StopMonitor<T> {
         // that error, not by the error itself: in the fast approach and the
         // bounces the error is a bias (the friction the model leaves out),
         // not noise, and averaging would keep it.
-        // S9: out of the band but within the shadow of an impact, anything
-        // on the stop's side may be the impulse the velocity filter still
-        // owes, however small.
+        // S9: in the band while the slider moves, and out of it within the
+        // shadow of an impact, anything on the stop's side may be the
+        // impulse the velocity filter still owes, however small.
         let gate = if self.moving { T::zero() } else { c::<T>(GATE_SIGMAS) * total.sqrt() };
         let loaded = self.in_band && towards_stop > gate;
         let censored = loaded || (!self.in_band && self.shadow > T::zero() && towards_stop > T::zero());
@@ -411,12 +411,10 @@ impl<T: Real> StopMonitor<T> {
         // rest off, not all of it: the noise of ẏ on a slider that rests
         // passes v_rest now and then, and a reset just before a release
         // missed the leaving (S7).
-        if in_band && v.abs() <= p.v_rest {
-            let cap = c::<T>(REST_BANK * REST_TIME);
-            self.rest = if self.rest + dt < cap { self.rest + dt } else { cap };
+        if in_band && !self.moving {
+            self.rest = (self.rest + dt).min(c::<T>(REST_BANK * REST_TIME));
         } else if in_band {
-            let left_over = self.rest - c::<T>(REST_DRAIN) * dt;
-            self.rest = if left_over > T::zero() { left_over } else { T::zero() };
+            self.rest = (self.rest - c::<T>(REST_DRAIN) * dt).max(T::zero());
         } else {
             self.rest = T::zero();
         }
