@@ -309,6 +309,10 @@ typedef struct mech_observer_params {
    * Model part of F_e_sigma (friction, spring-law misfit), N, N.
    */
   double sigma_model;
+  /**
+   * Compare the momentum with the model's prediction given the velocity filter's lag (no speed error in free swings; slower response to the pressures, not for closed force loops).
+   */
+  bool lag_match;
 } mech_observer_params;
 
 /**
@@ -416,7 +420,7 @@ typedef struct mech_stop_params {
    */
   double drift;
   /**
-   * At an end stop, the observer's error per m/s of slider speed (friction it does not model): its estimate is weighted by it there, and the force held from the arrival is corrected by it, N.s/m.
+   * At an end stop, the observer's error per m/s of slider speed (the velocity filter's lag in a transient, unmodelled friction): its estimate is weighted by it there, and the force held from the arrival is corrected by it, N.s/m.
    */
   double sigma_speed;
   /**

@@ -129,6 +129,51 @@ impl<T: Real> TrackingFilter<T> {
     }
 }
 
+/// The same loop run on a signal known only by its rate: the lag that v̂
+/// has, given to the momentum observer's prediction ([`crate::observer`],
+/// L1).
+///
+/// v̂ trails the slider's velocity by the loop's double pole (τ_v above,
+/// 4.57 ms at 400 rad/s), so the momentum the observer differentiates does
+/// too, while its known forces β come from the sample's own ŷ and pressures.
+/// Fed a rate x_k, this loop tracks the running integral X_k = X_{k−1} + T x_k
+/// exactly as [`TrackingFilter`] tracks y, so its output is x with the lag
+/// that v̂ has. It keeps the integral's tracking error d = X − X̂ instead of X,
+/// so nothing grows with time (an f32 integral of a force would lose its
+/// digits within minutes):
+///
+/// ```text
+/// e = d_{k−1} + T (x_k − ŵ_{k−1}),   d_k = (1 − α) e,   ŵ_k = ŵ_{k−1} + (β/T) e
+/// ```
+///
+/// (the prediction error of [`TrackingFilter`] written in d.)
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize, Default)]
+pub struct RateFilter<T> {
+    /// Tracking error d of the running integral, in the rate's unit times s.
+    pub residual: T,
+    /// The filtered rate ŵ.
+    pub rate: T,
+    /// False until the first sample; that sample sets ŵ = x, d = 0.
+    pub primed: bool,
+}
+
+impl<T: Real> RateFilter<T> {
+    /// Feeds the rate `x` over the `dt` since the previous sample with the
+    /// loop's gains (α, β) of this sample; returns ŵ.
+    pub fn update_with_gains(&mut self, x: T, dt: T, (a, b): (T, T)) -> T {
+        if !self.primed {
+            self.residual = T::zero();
+            self.rate = x;
+            self.primed = true;
+            return x;
+        }
+        let e = self.residual + dt * (x - self.rate);
+        self.residual = (T::one() - a) * e;
+        self.rate += b / dt * e;
+        self.rate
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -263,5 +308,38 @@ mod tests {
         assert_eq!(f.update(0.004, 1e-3, 100.0), (0.004, 0.0));
         let (y, v) = f.update(0.004, 1e-3, 100.0);
         assert_eq!((y, v), (0.004, 0.0));
+    }
+
+    /// Fed the interval rates of a signal, the rate loop gives exactly the v̂
+    /// that the tracking loop gives for the signal itself: the same lag.
+    #[test]
+    fn rate_filter_has_the_lag_of_the_tracking_loop() {
+        let mut noise = Noise(3);
+        let ab = gains(400.0, T);
+        let (mut track, mut rate) = (TrackingFilter::<f64>::default(), RateFilter::<f64>::default());
+        let mut x = 0.0;
+        track.update_with_gains(x, T, ab);
+        rate.update_with_gains(0.0, T, ab);
+        for k in 0..3000 {
+            let r = (k as f64 * 0.01).sin() * 3.0 + 0.1 * noise.gauss();
+            x += T * r;
+            let (_, v) = track.update_with_gains(x, T, ab);
+            let w = rate.update_with_gains(r, T, ab);
+            assert!((w - v).abs() < 1e-9, "k = {k}: {w} vs {v}");
+        }
+    }
+
+    /// The rate loop keeps the integral's tracking error, not the integral:
+    /// in f32 a constant rate for an hour leaves it exact.
+    #[test]
+    fn rate_filter_does_not_drift_in_f32() {
+        let mut f = RateFilter::<f32>::default();
+        let ab = gains(400.0f32, 1e-3);
+        f.update_with_gains(0.0, 1e-3, ab);
+        let mut w = 0.0;
+        for _ in 0..3_600_000 {
+            w = f.update_with_gains(0.25, 1e-3, ab);
+        }
+        assert!((w - 0.25).abs() < 1e-6 && f.residual.abs() < 1e-9, "{w} {}", f.residual);
     }
 }

@@ -55,6 +55,81 @@
 //! defaults), yet a prior far below the real noise is outgrown. The lag left
 //! while the gain is high is about |m|, bounded by a few √V.
 //!
+//! # The velocity filter's lag (L1–L3, `observer.lag_match`)
+//!
+//! An option, off by default: what it gains and what it costs is measured
+//! at the end of this section.
+//! p = M(θ) θ̇ is built from v̂, which the tracking loop delays
+//! ([`crate::filter`]): v̂ = G v, G the loop's rate transfer, a double pole
+//! at ω_v, τ_v ≈ 2/ω_v (4.57 ms at the default 400 rad/s) behind. β comes from
+//! the sample's own ŷ and pressures, without that delay. So
+//! τ̄ = Δp/T − β̄ is G ṗ − β = τ_ext + (G − 1) ṗ ≈ τ_ext − τ_v p̈: a slider
+//! swinging on the sealed chambers' gas springs (p̈ = −Ω² p) reads as a force
+//! against its own speed. After a hand let go of the squeeze of Fig. 17 the
+//! estimate swung by ±1 N with nothing touching, about −1 N at +0.2 m/s on
+//! the simulated gripper, and at the stop arrivals of the tolerance study
+//! the error fitted −6.1 N s/m × ẏ (r = −0.89), which stays when the
+//! plant's friction and sensor lags are switched off.
+//!
+//! Taking the lag off the measurement would amplify the noise the loop is
+//! there to filter; giving the prediction the same lag does not. The model
+//! says ṗ = β + τ_ext, and r is the present estimate of τ_ext, so with both
+//! passed through G ([`crate::filter::RateFilter`], run with the loop's gains
+//! of the sample)
+//!
+//! ```text
+//! ν_L = Δp/T − G β_{k−1} − G r_{k−1}  ≈  G (τ_ext − r)                (L1)
+//! ```
+//!
+//! G is fed the previous sample's values because the loop's Δv̂/T at sample
+//! k sits where its rate of sample k − 1 does (the loop's v̂_k is the
+//! velocity at k + 1/2 − αT/β; fed β_k and averaged like β̄, a half-sample
+//! offset left 13 % of the error in the free swing of the unit test). ν_L
+//! has no speed error, and at rest or in slow motion the same fixed point
+//! r = τ_ext as ν, with no added lag (filtering β alone would add τ_v to
+//! every slow change of the force: 0.05–0.15 N of extra bias while the
+//! spring grasp's force rises).
+//! But r enters ν_L through G, a delay inside the observer's own loop:
+//! ṙ = K G (τ_ext − r) keeps a phase margin of 63° at K_O = 100 1/s and only
+//! 14° at K_max = 500 1/s (ω_v = 400 rad/s). So only the K_O part of the gain
+//! works on ν_L; the part that the scheduler adds on a transient works on
+//! the innovation ν = τ̄ − r, whose r enters at once:
+//!
+//! ```text
+//! r_k = r_{k−1} + b_O ν_L + (b_k − b_O) ν                              (L2)
+//! ```
+//!
+//! Without a transient (b_k = b_O) this is the K_O observer of Eq. 32 on
+//! ν_L. The transient test stays on ν, which sees a change first. While the
+//! gain is raised the lag's error is back in part, so the end stops keep
+//! their speed term ([`crate::stop`], c_v).
+//!
+//! What the scheduler adds to r, and what the end stop writes into it (S6),
+//! is a change of belief about the force, not of the momentum, so it goes
+//! into the lagged copy G r at once:
+//!
+//! ```text
+//! G r ← G r + (b_k − b_O) ν                                            (L3)
+//! ```
+//!
+//! Left to the lag, the K_O part did not see such a change for the lag's
+//! 5 ms and held it: an ADC step of P2 near the closing stop threw the
+//! estimate to 1.1 N for one sample (σ_F 1.4 N, which D2 refuses), and where
+//! the plain observer had let it fall to 0.99 N the next sample, the matched
+//! one still read 1.08 N and 1.00 N two samples on: three false contacts in
+//! the 200-unit study (units 119, 143, 187), none with (L3). The price is in
+//! slow ramps that keep the gain raised, where (L3) lets r trail a little
+//! more (the spring grasp's p99 rose from 0.52 to 0.56 N on 40 units).
+//!
+//! Measured on the 200-unit tolerance study (median / p95 / worst): the F_e
+//! p99 went from 0.86 / 1.22 / 1.82 N to 0.69 / 1.11 / 2.01 N and the onset
+//! latency from 11 / 44 / 89 to 11 / 33 / 61 ms, mostly from the free swings
+//! of passive mode. But ν_L sees a change of β, an inflation pressing an
+//! object, only through G, some 5 ms later than ν, and a force controller
+//! closed on F_e (the suite's force-control run, legacy plant) rang at
+//! 18 Hz with it. Hence off by default: for passive mode and free motion,
+//! not for force loops (docs/model.md has the whole comparison).
+//!
 //! # Uncertainty of F_e
 //!
 //! The 1-σ uncertainty of the residual has three parts (in N, per finger,
@@ -78,6 +153,7 @@
 //! demo's recorded grasps (contact loss, grasp cycles, spring, stiffness
 //! objects, contour, force control: ±2σ holds 93.8–99.6 % of each whole run, 96.1 % pooled).
 use crate::dynamics::SpringModel;
+use crate::filter::RateFilter;
 use crate::kinematics::{Linkage, LinkagePoint};
 use crate::{c, Real};
 use serde::{Deserialize, Serialize};
@@ -158,6 +234,10 @@ pub struct MomentumObserver<T> {
     pub gain: T,
     /// Transient score s ∈ [0, 1] that set it.
     pub score: T,
+    /// β through the velocity filter's lag (module doc), N m.
+    pub beta_lag: RateFilter<T>,
+    /// The residual through the same lag, N m.
+    pub r_lag: RateFilter<T>,
 }
 
 /// Weights of the adaptive update for one sample period (module doc).
@@ -173,6 +253,9 @@ pub struct AdaptiveGains<T> {
     pub var: T,
     /// Transient threshold n, in standard deviations of m.
     pub n_sigma: T,
+    /// The K_O part works on the lag-matched innovation ν_L (L1–L3,
+    /// `observer.lag_match`); false: on ν, Eq. 32 as written.
+    pub lag_match: bool,
 }
 
 /// Time constant τ_m of the mean innovation, s: 2 ms averages the colour of
@@ -247,7 +330,14 @@ impl<T: Real> AdaptiveGains<T> {
             mean: -(-(dt / c::<T>(TAU_MEAN))).exp_m1(),
             var: -(-(dt / c::<T>(TAU_VAR))).exp_m1(),
             n_sigma,
+            lag_match: false,
         }
+    }
+
+    /// The same weights with the K_O part on the lag-matched innovation
+    /// (L1–L3) if `on`.
+    pub fn with_lag_match(self, on: bool) -> Self {
+        AdaptiveGains { lag_match: on, ..self }
     }
 }
 
@@ -274,11 +364,14 @@ impl<T: Real> MomentumObserver<T> {
     /// One sample of the adaptive observer (module doc): like
     /// [`MomentumObserver::update_blended`] with the gain scheduled on the
     /// larger of its own transient score and `extra` (the displacement
-    /// tracker's, ∈ [0, 1]). `scale` = 2 ∂x/∂θ (m) converts the N-valued
-    /// prior and floor to the residual's N m. `regular`: the sample is one
-    /// nominal period after the last (false after skipped samples, whose long
-    /// interval says nothing about the noise and must not be taken for a
-    /// transient: that sample gets the plain K_O update). Returns r.
+    /// tracker's, ∈ [0, 1]), and its K_O part compared with the prediction
+    /// through the velocity filter's lag. `scale` = 2 ∂x/∂θ (m) converts the
+    /// N-valued prior and floor to the residual's N m. `regular`: the sample
+    /// is one nominal period after the last (false after skipped samples,
+    /// whose long interval says nothing about the noise and must not be taken
+    /// for a transient: that sample gets the plain K_O update). `lag`: the
+    /// velocity filter's gains (α, β) at this sample ([`crate::filter`]);
+    /// (1, 1) makes the lagged copies the previous sample's β and r. Returns r.
     #[allow(clippy::too_many_arguments)]
     pub fn update_adaptive(
         &mut self,
@@ -288,25 +381,39 @@ impl<T: Real> MomentumObserver<T> {
         scale: T,
         extra: T,
         regular: bool,
+        lag: (T, T),
         g: &AdaptiveGains<T>,
     ) -> T {
-        if self.primed && !regular {
-            let tau_mean = (p - self.p_prev) / dt - (beta + self.beta_prev) * c::<T>(0.5);
-            self.score = T::zero();
-            self.gain = g.slow;
-            self.r += self.gain * (tau_mean - self.r);
-        } else if self.primed {
-            let tau_mean = (p - self.p_prev) / dt - (beta + self.beta_prev) * c::<T>(0.5);
-            let nu = tau_mean - self.r;
-            let score = self.innovation.score(
-                nu,
-                c::<T>(NU_PRIOR) * scale,
-                c::<T>(NU_FLOOR) * scale,
-                g,
-            );
-            self.score = if extra > score { extra } else { score };
+        if self.primed {
+            let rate = (p - self.p_prev) / dt;
+            let nu = rate - (beta + self.beta_prev) * c::<T>(0.5) - self.r;
+            if regular {
+                let score = self.innovation.score(
+                    nu,
+                    c::<T>(NU_PRIOR) * scale,
+                    c::<T>(NU_FLOOR) * scale,
+                    g,
+                );
+                self.score = if extra > score { extra } else { score };
+            } else {
+                self.score = T::zero();
+            }
             self.gain = g.slow + (g.fast - g.slow) * self.score;
-            self.r += self.gain * nu;
+            if g.lag_match {
+                // (L1): the model's rate of momentum, β + r, through v̂'s lag,
+                // from the previous sample's values (the loop's Δv̂/T of sample
+                // k sits where its rate of sample k − 1 does).
+                let beta_lag = self.beta_lag.update_with_gains(self.beta_prev, dt, lag);
+                let r_lag = self.r_lag.update_with_gains(self.r, dt, lag);
+                let nu_lag = rate - beta_lag - r_lag;
+                // (L2); the scheduler's part is a change of belief, not of the
+                // momentum, and reaches the lagged copy at once (L3).
+                let raised = (self.gain - g.slow) * nu;
+                self.r += g.slow * nu_lag + raised;
+                self.r_lag.rate += raised;
+            } else {
+                self.r += self.gain * nu;
+            }
         } else {
             self.gain = g.slow;
             self.score = T::zero();
@@ -315,6 +422,15 @@ impl<T: Real> MomentumObserver<T> {
         self.beta_prev = beta;
         self.primed = true;
         self.r
+    }
+
+    /// Replaces the residual by `r` (N m), as the end stop does with the
+    /// force it estimates ([`crate::stop`], S6): the change reaches the
+    /// lagged copy at once (L3), since it is a belief about the force, not a
+    /// change of the momentum that the lag would have delayed.
+    pub fn set_residual(&mut self, r: T) {
+        self.r_lag.rate += r - self.r;
+        self.r = r;
     }
 
     /// The 1-σ uncertainty of the residual in N m (module doc), without the
@@ -331,7 +447,7 @@ impl<T: Real> MomentumObserver<T> {
     /// used while the slider is at an end stop ([`crate::stop`]), whose force
     /// is not the object's. The noise level is kept.
     pub fn clear(&mut self, p: T, beta: T) {
-        self.r = T::zero();
+        self.set_residual(T::zero());
         self.innovation.mean = T::zero();
         self.hold(p, beta);
     }
@@ -425,7 +541,7 @@ mod tests {
             v += f * dt;
             let p = v + 2e-5 * noise.gauss();
             let rf = fixed.update(p, 0.0, dt, 100.0);
-            let ra = adaptive.update_adaptive(p, 0.0, dt, 1.0, 0.0, true, &g);
+            let ra = adaptive.update_adaptive(p, 0.0, dt, 1.0, 0.0, true, (1.0, 1.0), &g);
             if k > 500 && k < 2000 && adaptive.gain > g.slow {
                 raised += 1;
             }
@@ -458,5 +574,131 @@ mod tests {
     #[test]
     fn factor_two_is_explicit() {
         assert_eq!(contact_force(0.2, 0.05), 2.0);
+    }
+
+    /// A mass on a spring swinging freely (τ_ext = 0), its momentum measured
+    /// through the velocity filter ([`crate::filter`]). Compared with the
+    /// un-lagged β (Eq. 32 as written), the residual reads the lag as a force
+    /// against the speed, τ_v k v with τ_v the loop's velocity delay (module
+    /// doc); through the lag-matched prediction (L1) it is a small fraction
+    /// of that.
+    #[test]
+    fn a_free_swing_reads_no_force_through_the_matched_lag() {
+        use crate::filter::{gains, velocity_delay, TrackingFilter};
+        let (dt, omega_v, k_o, m, k) = (1e-3, 400.0, 100.0, 0.1, 600.0);
+        // K_max = K_O: the lagged path alone.
+        let g = AdaptiveGains::new(k_o, k_o, 3.0, dt).with_lag_match(true);
+        let ab = gains(omega_v, dt);
+        let w = (k / m as f64).sqrt(); // 77 rad/s
+        let amp = 3e-3;
+        let (mut filt, mut plain, mut matched) = (
+            TrackingFilter::<f64>::default(),
+            MomentumObserver::<f64>::default(),
+            MomentumObserver::<f64>::default(),
+        );
+        let mut peak = [0.0f64; 2];
+        for n in 0..2000 {
+            let y = amp * (w * n as f64 * dt).cos();
+            let (_, v) = filt.update_with_gains(y, dt, ab);
+            let r = [
+                plain.update(m * v, -k * y, dt, k_o),
+                matched.update_adaptive(m * v, -k * y, dt, 1.0, 0.0, true, ab, &g),
+            ];
+            if n > 500 {
+                for i in 0..2 {
+                    peak[i] = peak[i].max(r[i].abs());
+                }
+            }
+        }
+        // (G − 1) ṗ at Ω = 77 rad/s: τ_v k Ω amp, through K_O's first-order lag.
+        let expected = velocity_delay(omega_v, dt) * k * w * amp / (1.0 + (w / k_o).powi(2)).sqrt();
+        assert!((peak[0] / expected - 1.0).abs() < 0.05, "Eq. 32 as written: {} vs {expected}", peak[0]);
+        assert!(peak[1] < 0.02 * peak[0], "matched {} vs unmatched {}", peak[1], peak[0]);
+    }
+
+    /// A held slider whose known force ramps (ṗ = 0, β = −c t, so τ_ext = c t):
+    /// the lag-matched update trails the ramp as Eq. 32 does, by about c/K_O,
+    /// with nothing added for the velocity filter's lag: only half a sample,
+    /// c T/2, because (L1) takes the previous sample's β where Eq. 32 takes
+    /// the interval's mean.
+    #[test]
+    fn a_slow_ramp_gets_no_lag_from_the_matching() {
+        use crate::filter::gains;
+        let (dt, k_o, c) = (1e-3, 100.0, 30.0);
+        let plain = AdaptiveGains::new(k_o, k_o, 3.0, dt);
+        let mut lags = [0.0; 2];
+        for (i, g) in [plain, plain.with_lag_match(true)].into_iter().enumerate() {
+            let mut obs = MomentumObserver::<f64>::default();
+            let mut r = 0.0;
+            for n in 0..1000 {
+                r = obs.update_adaptive(0.0, -c * n as f64 * dt, dt, 1.0, 0.0, true, gains(400.0, dt), &g);
+            }
+            lags[i] = c * 999.0 * dt - r;
+        }
+        assert!((lags[0] / (c / k_o) - 1.0).abs() < 0.06, "Eq. 32 lag {}", lags[0]);
+        let half_sample = c * dt / 2.0;
+        assert!(((lags[1] - lags[0]) / half_sample - 1.0).abs() < 0.01, "matched {} vs {}", lags[1], lags[0]);
+    }
+
+    /// A force step on a unit mass measured through the velocity filter, with
+    /// the scheduler free to raise the gain to K_max = 500 1/s: (L2) keeps
+    /// the lagged path at K_O, and the step settles without ringing.
+    #[test]
+    fn a_step_through_the_matched_lag_settles_at_high_gain() {
+        use crate::filter::{gains, TrackingFilter};
+        use crate::testing::Noise;
+        let dt = 1e-3;
+        let g = AdaptiveGains::new(100.0, 500.0, 3.0, dt).with_lag_match(true);
+        let ab = gains(400.0, dt);
+        let (mut filt, mut obs) = (TrackingFilter::<f64>::default(), MomentumObserver::<f64>::default());
+        let mut noise = Noise(11);
+        let (mut x, mut v, mut peak, mut last) = (0.0, 0.0, 0.0f64, 0.0);
+        let mut raised = false;
+        for n in 0..2000 {
+            let f = if n >= 1000 { 3.0 } else { 0.0 };
+            x += v * dt + 0.5 * f * dt * dt;
+            v += f * dt;
+            let (_, vh) = filt.update_with_gains(x + 1e-7 * noise.gauss(), dt, ab);
+            last = obs.update_adaptive(vh, 0.0, dt, 1.0, 0.0, true, ab, &g);
+            if n >= 1000 {
+                peak = peak.max(last);
+                raised |= obs.gain > g.slow;
+            }
+        }
+        assert!(raised, "the step raised the gain");
+        assert!(peak < 3.0 * 1.1, "overshoot: peak {peak}");
+        assert!((last - 3.0).abs() < 0.03, "settled at {last}");
+    }
+
+    /// A slider at rest whose displacement reading takes one ADC step (a
+    /// momentum pulse through the velocity filter): the force the observer
+    /// reads from it is gone as soon with the matched lag as without it, since
+    /// the scheduler's part of r reaches the lagged copy at once (L3).
+    #[test]
+    fn a_reading_step_fades_as_fast_with_the_matched_lag() {
+        use crate::filter::{gains, TrackingFilter};
+        use crate::testing::Noise;
+        let dt = 1e-3;
+        let plain = AdaptiveGains::new(100.0, 500.0, 3.0, dt);
+        let ab = gains(400.0, dt);
+        let mut held = [0usize; 2];
+        for (i, g) in [plain, plain.with_lag_match(true)].into_iter().enumerate() {
+            let (mut filt, mut obs) = (TrackingFilter::<f64>::default(), MomentumObserver::<f64>::default());
+            let mut noise = Noise(5);
+            let mut peak = 0.0f64;
+            let mut trace = [0.0f64; 100];
+            for n in 0..1100 {
+                let y = if n >= 1000 { 30e-6 } else { 0.0 } + 0.1e-6 * noise.gauss();
+                let (_, v) = filt.update_with_gains(y, dt, ab);
+                let r = obs.update_adaptive(0.1 * v, 0.0, dt, 1.0, 0.0, true, ab, &g);
+                if n >= 1000 {
+                    trace[n - 1000] = r;
+                    peak = peak.max(r);
+                }
+            }
+            // The last sample still reading a quarter of the peak force.
+            held[i] = trace.iter().rposition(|r| *r > 0.25 * peak).unwrap();
+        }
+        assert!(held[1] <= held[0] + 1, "matched held {} samples, plain {}", held[1], held[0]);
     }
 }

@@ -339,6 +339,17 @@ macro_rules! for_each_param {
                 sigma_model: Real = 0.05;
                     605, Tunable, "N", "", [non_negative], "Eq. 34",
                     "Model part of F_e_sigma (friction, spring-law misfit), N";
+                /// (L1–L3 in [`crate::observer`]). Default false, Eq. 32 as the paper
+                /// writes it. On the 200-unit tolerance study true took the F_e p99 from
+                /// 0.86 / 1.22 / 1.82 N to 0.69 / 1.11 / 2.01 N (median / p95 / worst)
+                /// and the onset latency from 11 / 44 / 89 to 11 / 33 / 61 ms, mostly in
+                /// the free swings of passive mode, but it delays the force's response
+                /// to the pressures by the filter's lag: the spring grasp's p99 rose
+                /// from 0.52 to 0.57 N, and a force controller closed on F_e (the
+                /// suite's force-control run on the legacy plant) rang at 18 Hz.
+                lag_match: Bool = false;
+                    607, Fixed, "", "", [], "Eq. 27-34",
+                    "Compare the momentum with the model's prediction given the velocity filter's lag (no speed error in free swings; slower response to the pressures, not for closed force loops)";
             }
             /// Detection thresholds, SI units.
             ///
@@ -512,17 +523,19 @@ macro_rules! for_each_param {
                 drift: Real = 2.0;
                     1004, Tunable, "N/s", "", [non_negative], "",
                     "How fast the external force may change unobserved at an end stop: the sigma of the estimate held there grows by this much per second";
-                /// (S4, R in [`crate::stop`]): the friction of the slider and the
-                /// bellows' damping, which the model leaves out, make the estimate trail
-                /// the force in fast motion, and at the stop the slider arrives fast and
-                /// bounces. Default 6 N s/m: the estimate read −4.1 N against the hand's
+                /// (S4, R in [`crate::stop`]): the estimate trails the force in fast
+                /// motion, by the velocity filter's lag while the observer's gain is
+                /// raised ([`crate::observer`]: `observer.lag_match` takes it out only at
+                /// K_O, and is off by default) and by
+                /// the friction the model leaves out, and at the stop the slider
+                /// arrives fast and bounces. Default 6 N s/m: the estimate read −4.1 N against the hand's
                 /// −3 N at 0.17 m/s, and −0.7 N against 0 at 0.12 m/s before the stop
                 /// after a contact loss (the realistic and the legacy plant, Fig. 17 and
                 /// 18). The same error, as a bias −c_v ẏ, is taken off the estimate the
                 /// hold starts from (S2, S9).
                 sigma_speed: Real = 6.0;
                     1005, Tunable, "N.s/m", "", [non_negative], "",
-                    "At an end stop, the observer's error per m/s of slider speed (friction it does not model): its estimate is weighted by it there, and the force held from the arrival is corrected by it";
+                    "At an end stop, the observer's error per m/s of slider speed (the velocity filter's lag in a transient, unmodelled friction): its estimate is weighted by it there, and the force held from the arrival is corrected by it";
                 /// (S7 in [`crate::stop`]): a slider in the band whose |ẏ| stays at most
                 /// this for `stop::REST_TIME` rests on the stop; one that then moves away
                 /// from it faster has left it, and the held estimate is void. Default

@@ -108,7 +108,8 @@ impl<T: Real> PeriodGains<T> {
                 },
                 dt,
             ),
-            observer: AdaptiveGains::new(p.observer.K_O, p.observer.K_max, p.observer.n_sigma, dt),
+            observer: AdaptiveGains::new(p.observer.K_O, p.observer.K_max, p.observer.n_sigma, dt)
+                .with_lag_match(p.observer.lag_match),
             fdot: crate::detection::fdot_blend(dt, p.detect.tau_fdot),
             shadow: c::<T>(crate::stop::SHADOW_TIME_CONSTANTS) / p.observer.omega_v,
             approach: -(-(dt / c::<T>(crate::stop::ARRIVAL_TAU))).exp_m1(),
@@ -302,7 +303,7 @@ impl<T: Real> Estimator<T> {
         let tracked = track_velocity(s, &sample, y_meas);
         sample.p1_chamber = chamber_pressure(s, prm, &self.tube, &sample, &tracked);
         let kin = linkage_pose(&prm.linkage, &reach, &s.last, &tracked);
-        let force = contact_force(s, prm, &sample, &kin, tracked.score);
+        let force = contact_force(s, prm, &sample, &kin, &tracked);
         let x_f = kin.pose.x_f(&prm.linkage);
         detect_contact(s, prm, &sample, x_f, &force);
         publish(s, &kin, &force, x_f)
@@ -395,6 +396,10 @@ struct Tracked<T> {
     /// Transient score of the filter's innovation (0 when not primed or
     /// after a long gap), [`crate::observer`].
     score: T,
+    /// The loop's gains (α, β) at this sample: the lag that ẏ, and so the
+    /// momentum, has, which the observer gives its prediction too
+    /// ([`crate::observer`], "The velocity filter's lag").
+    gains: (T, T),
 }
 
 /// The linkage at the filtered displacement.
@@ -492,6 +497,7 @@ fn track_velocity<T: Real>(s: &mut EstimatorState<T>, a: &Accepted<T>, y_meas: T
         y,
         v,
         score: y_score,
+        gains: ab,
     }
 }
 
@@ -571,7 +577,7 @@ fn contact_force<T: Real>(
     prm: &Params<T>,
     a: &Accepted<T>,
     k: &Kinematics<T>,
-    y_score: T,
+    t: &Tracked<T>,
 ) -> Force<T> {
     let l = &prm.linkage;
     let (y, pose, dt) = (k.y, &k.pose, a.dt);
@@ -593,8 +599,9 @@ fn contact_force<T: Real>(
             beta,
             dt,
             scale,
-            y_score,
+            t.score,
             a.regular,
+            t.gains,
             &a.gains.observer,
         );
     }
@@ -629,7 +636,7 @@ fn contact_force<T: Real>(
         };
         if f.censored {
             // S6: the stop's load stays out of the observer's memory.
-            s.observer.r = f.force * scale;
+            s.observer.set_residual(f.force * scale);
             s.observer.innovation.mean = T::zero();
             s.observer.innovation.var = noise_level;
         }
@@ -661,8 +668,11 @@ fn contact_force<T: Real>(
 /// up to 19 ms on the tolerance study's grippers).
 ///
 /// The observer trails the slider's fast swings: the velocity filter lags a
-/// strong deceleration (ẏ by 4.6 ms at constant acceleration), the model has
-/// no friction or damping, and the passive chamber's line delays ŷ. After a
+/// strong deceleration (ẏ by 4.6 ms at constant acceleration; with
+/// `observer.lag_match` the observer gives its prediction the same lag, L1–L3
+/// in [`crate::observer`], but not while its gain is raised on a transient,
+/// as after a release), the model
+/// has no friction or damping, and the passive chamber's line delays ŷ. After a
 /// hand lets go of a squeeze the fingers swing open at 0.2–0.3 m/s, and at
 /// the turn of that swing F_e overshot to 1.0–1.3 N with no touch (all 16 of
 /// the tolerance study's passive-mode false contacts, 30–40 ms after the
@@ -823,6 +833,7 @@ mod tests {
             y: 0.0,
             v: 0.0,
             score: 1.0,
+            gains: g.filter,
         };
         for k in 0..200 {
             t = track_velocity(&mut s, &a, v * k as f64 * 1e-3);
@@ -851,6 +862,7 @@ mod tests {
             y: 4e-3,
             v: 0.05,
             score: 0.0,
+            gains: (0.5, 0.1),
         };
         let k = linkage_pose(l, &reach, &last, &t);
         let theta = l.theta_of_y(4e-3).unwrap();
@@ -862,6 +874,7 @@ mod tests {
             y: est.y_hi + 1e-3,
             v: 0.05,
             score: 0.0,
+            gains: (0.5, 0.1),
         };
         let k = linkage_pose(l, &reach, &last, &beyond);
         assert!(k.clamped && k.y == est.y_hi && k.y_dot == 0.0 && k.theta_dot == 0.0);
@@ -886,10 +899,11 @@ mod tests {
             y: 0.0,
             v: 0.0,
             score: 0.0,
+            gains: (0.5, 0.1),
         };
         let k = linkage_pose(&prm.linkage, &reach, &s.last, &rest);
         for _ in 0..50 {
-            let f = contact_force(&mut s, &prm, &a, &k, 0.0);
+            let f = contact_force(&mut s, &prm, &a, &k, &rest);
             assert!(f.F_e.abs() < 1e-12 && !f.at_stop, "{}", f.F_e);
             assert!(f.F_e_sigma >= prm.observer.sigma_model);
         }

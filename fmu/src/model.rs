@@ -156,7 +156,10 @@ disagreement between the two flags a leak.
 
 Transients and end stops. The observer gain rises from observer.K_O towards observer.K_max while the \
 observer's mean innovation (and the velocity filter's) is more than observer.n_sigma of its noise level \
-away from zero, so a fast force rise is followed without the noise of a fast fixed gain. F_e_sigma is \
+away from zero, so a fast force rise is followed without the noise of a fast fixed gain. With \
+observer.lag_match (off by default) the K_O part compares the momentum with the model's prediction given \
+the velocity filter's lag: a slider swinging freely on the sealed chambers then reads no force from that \
+lag, but F_e answers the pressures some 5 ms later, so it is not for closed force loops. F_e_sigma is \
 the 1-sigma uncertainty of F_e: observer.sigma_model, the sensor noise through the observer at its \
 present gain, and the lag of a transient not yet caught up; on the simulated gripper the true force \
 lies within +-2 F_e_sigma 92.7-99.0 % of each whole run with an object. While y is within stop.band of \
