@@ -161,7 +161,7 @@ pub const FDOT_FLUSH: f64 = f32::MIN_POSITIVE as f64;
 /// `tau_fdot` over `dt`: 1 − exp(−dt/τ) (through expm1), 1 for τ = 0 (no filter).
 pub fn fdot_blend<T: Real>(dt: T, tau_fdot: T) -> T {
     if tau_fdot > T::zero() {
-        -(-(dt / tau_fdot)).exp_m1()
+        crate::lowpass_weight(dt, tau_fdot)
     } else {
         T::one()
     }

@@ -74,3 +74,31 @@ impl<T: nalgebra::RealField + Copy + Default> Real for T {}
 pub fn c<T: Real>(x: f64) -> T {
     nalgebra::convert::<f64, T>(x)
 }
+
+/// Weight of a new sample in a first-order low-pass of time constant `tau`
+/// over `dt`, x̄ ← x̄ + w (x − x̄) with w = 1 − exp(−dt/τ): the exact
+/// discretisation for an input held over the interval. Through expm1, since
+/// at dt ≪ τ 1 − exp(−dt/τ) cancels all but a few digits in f32 (dt/τ =
+/// 1/500 for the 0.5 s noise level at 1 kHz).
+#[inline(always)]
+pub fn lowpass_weight<T: Real>(dt: T, tau: T) -> T {
+    -(-(dt / tau)).exp_m1()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::lowpass_weight;
+
+    /// At dt/τ = 1/500 (1 kHz against the 0.5 s noise level) in f32 the weight
+    /// keeps its digits against the series 1 − e^(−x) = x − x²/2 + x³/6 − …,
+    /// where the plain 1 − exp(−x) loses them; at dt = τ it is 1 − 1/e.
+    #[test]
+    fn lowpass_weight_keeps_its_digits_where_one_minus_exp_cancels() {
+        let x = 1.0f64 / 500.0;
+        let series = x - x * x / 2.0 + x * x * x / 6.0;
+        let rel = |w: f32| ((w as f64) - series).abs() / series;
+        assert!(rel(lowpass_weight(1e-3f32, 0.5f32)) < 1e-6);
+        assert!(rel(1.0f32 - (-(1e-3f32 / 0.5f32)).exp()) > 1e-6);
+        assert!((lowpass_weight(0.25f64, 0.25) - (1.0 - (-1.0f64).exp())).abs() < 1e-15);
+    }
+}

@@ -327,8 +327,8 @@ impl<T: Real> AdaptiveGains<T> {
         AdaptiveGains {
             slow,
             fast: if fast > slow { fast } else { slow },
-            mean: -(-(dt / c::<T>(TAU_MEAN))).exp_m1(),
-            var: -(-(dt / c::<T>(TAU_VAR))).exp_m1(),
+            mean: crate::lowpass_weight(dt, c::<T>(TAU_MEAN)),
+            var: crate::lowpass_weight(dt, c::<T>(TAU_VAR)),
             n_sigma,
             lag_match: false,
         }

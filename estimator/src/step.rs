@@ -112,7 +112,7 @@ impl<T: Real> PeriodGains<T> {
                 .with_lag_match(p.observer.lag_match),
             fdot: crate::detection::fdot_blend(dt, p.detect.tau_fdot),
             shadow: c::<T>(crate::stop::SHADOW_TIME_CONSTANTS) / p.observer.omega_v,
-            approach: -(-(dt / c::<T>(crate::stop::ARRIVAL_TAU))).exp_m1(),
+            approach: crate::lowpass_weight(dt, c::<T>(crate::stop::ARRIVAL_TAU)),
         }
     }
 }

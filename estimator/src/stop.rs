@@ -481,7 +481,7 @@ mod tests {
     /// weight b of one sample only.
     #[test]
     fn an_arrival_starts_from_the_approach_not_from_its_last_sample() {
-        let b = -(-(DT / ARRIVAL_TAU)).exp_m1();
+        let b = crate::lowpass_weight(DT, ARRIVAL_TAU);
         let p = StopParams::default();
         let mut m = StopMonitor::<f64>::default();
         for _ in 0..30 {
