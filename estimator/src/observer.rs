@@ -86,9 +86,9 @@
 //! velocity at k + 1/2 − αT/β; fed β_k and averaged like β̄, a half-sample
 //! offset left 13 % of the error in the free swing of the unit test). ν_L
 //! has no speed error, and at rest or in slow motion the same fixed point
-//! r = τ_ext as ν, with no added lag (filtering β alone would add τ_v to
-//! every slow change of the force: 0.05–0.15 N of extra bias while the
-//! spring grasp's force rises).
+//! r = τ_ext as ν, with no added lag but for half a sample of β's timing
+//! (filtering β alone would add τ_v to every slow change of the force: up to
+//! 0.16 N of extra bias while the spring grasp's force rises).
 //! But r enters ν_L through G, a delay inside the observer's own loop:
 //! ṙ = K G (τ_ext − r) keeps a phase margin of 63° at K_O = 100 1/s and only
 //! 14° at K_max = 500 1/s (ω_v = 400 rad/s). So only the K_O part of the gain
@@ -116,8 +116,8 @@
 //! 5 ms and held it: an ADC step of P2 near the closing stop threw the
 //! estimate to 1.1 N for one sample (σ_F 1.4 N, which D2 refuses), and where
 //! the plain observer had let it fall to 0.99 N the next sample, the matched
-//! one still read 1.08 N and 1.00 N two samples on: three false contacts in
-//! the 200-unit study (units 119, 143, 187), none with (L3). The price is in
+//! one still read 1.08 N and 1.00 N two samples on: seven false contacts on
+//! three units of the 200-unit study (119, 143, 187), none with (L3). The price is in
 //! slow ramps that keep the gain raised, where (L3) lets r trail a little
 //! more (the spring grasp's p99 rose from 0.52 to 0.56 N on 40 units).
 //!
