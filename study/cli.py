@@ -43,14 +43,23 @@ def version_string() -> str:
     return f"study {__version__}" + (f" (mechanoreception, commit {c})" if c else "")
 
 
+#: Words for a switch (a Boolean parameter such as observer.lag_match), as
+#: the FMU's own start values spell them; 1 and 0 work too.
+SWITCH_WORDS = {"true": 1.0, "false": 0.0}
+
+
 def _assignment(text: str) -> tuple:
     name, sep, value = text.partition("=")
     if not sep or not name:
         raise argparse.ArgumentTypeError(f"expected NAME=VALUE, got {text!r}")
+    word = SWITCH_WORDS.get(value.strip().lower())
+    if word is not None:
+        return name.strip(), word
     try:
         return name.strip(), float(value)
     except ValueError:
-        raise argparse.ArgumentTypeError(f"{name}: {value!r} is not a number") from None
+        raise argparse.ArgumentTypeError(
+            f"{name}: {value!r} is neither a number nor true/false") from None
 
 
 def parser() -> argparse.ArgumentParser:
@@ -83,7 +92,8 @@ def parser() -> argparse.ArgumentParser:
                          "(repeatable; SI units)")
     ap.add_argument("--estimator-set", action="append", default=[], metavar="NAME=VALUE", type=_assignment,
                     help="set an estimator parameter in every scenario of every unit, e.g. "
-                         "detect.onset_sigmas=0 (repeatable; SI units; after the scenario's own settings)")
+                         "detect.onset_sigmas=0 or observer.lag_match=true (repeatable; SI units, "
+                         "true/false for a switch; after the scenario's own settings)")
     ap.add_argument("--keep-unit-files", action="store_true",
                     help="keep each unit's calibration CSVs, plots and baked FMU under OUT/units")
     ap.add_argument("--no-plots", action="store_true", help="skip the PNGs and the worst unit's re-run")

@@ -46,6 +46,16 @@ def test_bad_usage_exits_2_naming_the_problem(tmp_path):
     assert out.returncode == 2 and "Mechanoreception.fmu has no parameter 'detect.no_such'" in out.stderr
     out = study_cmd("--units", "1", "--estimator-set", "detect.onset_sigmas", "--out", str(tmp_path))
     assert out.returncode == 2 and "expected NAME=VALUE" in out.stderr
+    out = study_cmd("--units", "1", "--estimator-set", "observer.lag_match=maybe", "--out", str(tmp_path))
+    assert out.returncode == 2 and "observer.lag_match: 'maybe' is neither a number nor true/false" in out.stderr
+
+
+def test_a_switch_is_set_by_name_as_true_or_false():
+    args = parser().parse_args(["--estimator-set", "observer.lag_match=true",
+                                "--estimator-set", "observer.lag_match=False",
+                                "--estimator-set", "observer.lag_match=1"])
+    assert args.estimator_set == [("observer.lag_match", 1.0), ("observer.lag_match", 0.0),
+                                  ("observer.lag_match", 1.0)]
 
 
 def test_a_failed_run_exits_1_with_the_reason(tmp_path):
