@@ -169,7 +169,8 @@ pub fn fdot_blend<T: Real>(dt: T, tau_fdot: T) -> T {
 
 /// True once a condition accumulated over whole samples has lasted `needed`
 /// seconds; half a sample of slack absorbs the rounding of the running sum.
-fn lasted<T: Real>(timer: T, needed: T, dt: T) -> bool {
+/// Also the end stop's rest count (S7, [`crate::stop`]).
+pub(crate) fn lasted<T: Real>(timer: T, needed: T, dt: T) -> bool {
     timer >= needed - dt * c::<T>(0.5)
 }
 

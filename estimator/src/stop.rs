@@ -406,7 +406,7 @@ impl<T: Real> StopMonitor<T> {
         self.moving = v.abs() > p.v_rest;
         // S7. Away from the stop: −ẏ at the upper one (the fingers open).
         let away = if self.upper { -v } else { v };
-        let rested = self.rest >= c::<T>(REST_TIME) - dt * c::<T>(0.5);
+        let rested = crate::detection::lasted(self.rest, c::<T>(REST_TIME), dt);
         // A sample faster than v_rest takes REST_DRAIN samples' worth of
         // rest off, not all of it: the noise of ẏ on a slider that rests
         // passes v_rest now and then, and a reset just before a release
