@@ -427,9 +427,13 @@ impl<T: Real> MomentumObserver<T> {
     /// Replaces the residual by `r` (N m), as the end stop does with the
     /// force it estimates ([`crate::stop`], S6): the change reaches the
     /// lagged copy at once (L3), since it is a belief about the force, not a
-    /// change of the momentum that the lag would have delayed.
+    /// change of the momentum that the lag would have delayed. Without
+    /// `observer.lag_match` the lagged copy never runs (never primed), and
+    /// is left alone; its first sample starts it at r.
     pub fn set_residual(&mut self, r: T) {
-        self.r_lag.rate += r - self.r;
+        if self.r_lag.primed {
+            self.r_lag.rate += r - self.r;
+        }
         self.r = r;
     }
 
