@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="Mechanoreception" guid="{37564033-8788-5c53-8e7e-96b2bd34fc39}" description="Pressure-only proprioception and contact sensing for an antagonistic-bellows soft gripper" author="mechanoreception project" version="0.1.0" generationTool="mechanoreception-fmu 0.1.0 (Rust fmi2 layer)" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="Mechanoreception" guid="{5c86c9c4-0094-5ab7-9e9a-c43da4defa68}" description="Pressure-only proprioception and contact sensing for an antagonistic-bellows soft gripper" author="mechanoreception project" version="0.1.0" generationTool="mechanoreception-fmu 0.1.0 (Rust fmi2 layer)" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="Mechanoreception" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="Pa">
@@ -365,7 +365,7 @@
     <ScalarVariable name="stop.drift" valueReference="1004" description="How fast the external force may change unobserved at an end stop: the sigma of the estimate held there grows by this much per second" causality="parameter" variability="tunable">
       <Real unit="N/s" min="0" start="2"/>
     </ScalarVariable>
-    <ScalarVariable name="stop.sigma_speed" valueReference="1005" description="At an end stop, the observer&apos;s error per m/s of slider speed (the velocity filter&apos;s lag in a transient, unmodelled friction): its estimate is weighted by it there, and the force held from the arrival is corrected by it" causality="parameter" variability="tunable">
+    <ScalarVariable name="stop.sigma_speed" valueReference="1005" description="At an end stop, the observer&apos;s error per m/s of slider speed (the velocity filter&apos;s lag, unmodelled friction): its estimate is weighted by it there, and the force held from the arrival is corrected by it" causality="parameter" variability="tunable">
       <Real unit="N.s/m" min="0" start="6"/>
     </ScalarVariable>
     <ScalarVariable name="stop.v_rest" valueReference="1006" description="Speed below which a slider in the stop&apos;s band rests on the stop; leaving from rest faster than this voids the estimate held there" causality="parameter" variability="tunable">

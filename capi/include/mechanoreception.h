@@ -420,7 +420,7 @@ typedef struct mech_stop_params {
    */
   double drift;
   /**
-   * At an end stop, the observer's error per m/s of slider speed (the velocity filter's lag in a transient, unmodelled friction): its estimate is weighted by it there, and the force held from the arrival is corrected by it, N.s/m.
+   * At an end stop, the observer's error per m/s of slider speed (the velocity filter's lag, unmodelled friction): its estimate is weighted by it there, and the force held from the arrival is corrected by it, N.s/m.
    */
   double sigma_speed;
   /**

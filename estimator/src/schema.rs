@@ -535,7 +535,7 @@ macro_rules! for_each_param {
                 /// hold starts from (S2, S9).
                 sigma_speed: Real = 6.0;
                     1005, Tunable, "N.s/m", "", [non_negative], "",
-                    "At an end stop, the observer's error per m/s of slider speed (the velocity filter's lag in a transient, unmodelled friction): its estimate is weighted by it there, and the force held from the arrival is corrected by it";
+                    "At an end stop, the observer's error per m/s of slider speed (the velocity filter's lag, unmodelled friction): its estimate is weighted by it there, and the force held from the arrival is corrected by it";
                 /// (S7 in [`crate::stop`]): a slider in the band whose |ẏ| stays at most
                 /// this for `stop::REST_TIME` rests on the stop; one that then moves away
                 /// from it faster has left it, and the held estimate is void. Default

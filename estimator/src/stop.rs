@@ -331,8 +331,9 @@ impl<T: Real> StopMonitor<T> {
         // side: it is censored. Otherwise f_obs is the external force with
         // the observer's error, and the belief is changed by evidence beyond
         // that error, not by the error itself: in the fast approach and the
-        // bounces the error is a bias (the friction the model leaves out),
-        // not noise, and averaging would keep it.
+        // bounces the error is a bias (the velocity filter's lag, crate::observer,
+        // and the friction the model leaves out), not noise, and averaging
+        // would keep it.
         // S9: in the band while the slider moves, and out of it within the
         // shadow of an impact, anything on the stop's side may be the
         // impulse the velocity filter still owes, however small.
